@@ -2,9 +2,13 @@
 
 Optimises ``h1_class`` from lift-off to parking-orbit injection (mission target:
 180 x 250 km at second-stage cutoff) with a kick turn starting 8-12 s after lift-off,
-a zero-lift turn ``theta = gamma - alpha_w`` until the dynamic pressure has fallen to
-10 % of its peak, then free steering; once calm ("summer": Mori, the wind angle of
-attack is nearly zero) and once with a representative winter mean wind.
+a transition (free pitch rate, ``q alpha`` limited) bringing back to zero the angle of
+attack the kick built up, a zero-lift turn ``theta = gamma - alpha_w`` until the
+dynamic pressure has fallen to 10 % of its peak, then free steering; once calm
+("summer": Mori, the wind angle of attack is nearly zero) and once with a
+representative winter mean wind; and the winter case again with the zero-lift turn
+ending at 20 % of the peak (sensitivity to a rule Mori does not state: "until
+aerodynamic pressure sufficiently decreases").
 
 Winter mean wind (representative, not measured data): Mori's Fig. 3 (monthly mean
 winds for Kagoshima) is not in the seed text; the profile below is a representative
@@ -14,11 +18,24 @@ winter near 200-250 hPa (11-12 km) with monthly mean speeds of about 60-70 m/s, 
 winds near the surface and a decay above the tropopause. Above 3 km the direction is
 almost exactly west (Mori); we take it due west at all heights. With the launch
 azimuth of ``h1_class`` (100 deg) the in-plane component is a tailwind
-(``wind_m_s = -U sin(A)``, lvctl's positive-uprange convention), so ``alpha_w < 0``.
+(``wind_m_s = -U sin(A)``, lvctl's positive-uprange convention).
+
+Sign of ``alpha_w``. lvctl (``docs/develop.md``): angles from the local horizontal,
+``alpha_w = gamma - gamma_air`` (Earth-relative minus air-relative flight-path angle),
+a headwind gives ``alpha_w > 0``. A tailwind steepens the air-relative velocity, so the
+zero-lift attitude ``theta = gamma - alpha_w`` lies *above* the Earth-relative path and
+lvctl's ``alpha_w`` is negative. Mori writes the same eq. 17 and quotes ``alpha_w``
+"nearly 10 deg" in winter, a positive number for what must physically be a tailwind
+(westerly over an eastward launch): his angles (Fig. 2, not in the seed) are counted
+in the opposite sense (for instance from the vertical, or the wind vector with the
+opposite sign). The difference of sign is a convention; the study prints both signs
+and compares magnitudes.
 
 Mori's numbers (text; Fig. 4 itself is not in the seed): kick turn 8-12 s after
-lift-off at a constant pitch rate; zero-lift turn for about 90 s; ``|alpha_w|`` nearly
-10 deg in winter, nearly zero in summer.
+lift-off at a constant pitch rate; "then the zero-lift turn is executed for about
+90 s"; ``alpha_w`` nearly 10 deg in winter, nearly zero in summer. Mori has no
+transition phase: the zero-lift turn follows the kick, so his 90 s compare with our
+kick end to zero-lift end as much as with our zero-lift phase alone.
 
 References
 ----------
@@ -54,24 +71,45 @@ def winter_wind(azimuth_rad: float) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class H1PitchResult:
-    """Our numbers, calm and winter."""
+    """Our numbers: ``calm``, ``winter`` and ``winter_q20`` (zero-lift end at 20 % of peak q).
+
+    ``alpha_w_peak_deg`` is in lvctl's sign (headwind positive); Mori's sign is its
+    negative. ``zero_lift_duration_s`` is the zero-lift phase (``alpha = 0`` enforced),
+    ``kick_end_to_zero_lift_end_s`` the time from the end of the constant-rate kick.
+    """
 
     calm: object
     winter: object
+    winter_q20: object
     kick_start_s: dict
     kick_end_s: dict
+    zero_lift_start_s: dict
     zero_lift_duration_s: dict
+    kick_end_to_zero_lift_end_s: dict
     alpha_w_peak_deg: dict
+    alpha_w_peak_altitude_m: dict
     q_peak_Pa: dict
     final_mass_kg: dict
 
 
 def _summary(sol):
     zl = sol.in_phase("zero_lift")
-    aw = np.degrees(sol.nodes["alpha_w_rad"][zl])
-    return {"kick_start": sol.times["t_kick_s"], "kick_end": sol.times["t_kick_end_s"],
-            "zl": sol.zero_lift_duration_s, "aw": float(aw[np.argmax(np.abs(aw))]),
-            "q": float(np.max(sol.nodes["q_Pa"])), "m": sol.final["mass_kg"]}
+    n = sol.nodes
+    aw = np.degrees(n["alpha_w_rad"][zl])
+    j = int(np.argmax(np.abs(aw)))
+    t = sol.times
+    return {"kick_start": t["t_kick_s"], "kick_end": t["t_kick_end_s"],
+            "zl_start": t["t_zero_lift_start_s"], "zl": sol.zero_lift_duration_s,
+            "from_kick": t["t_zero_lift_end_s"] - t["t_kick_end_s"], "aw": float(aw[j]),
+            "aw_h": float(n["altitude_m"][zl][j]), "aw_v": float(n["speed_m_s"][zl][j]),
+            "aw_t": float(n["t_s"][zl][j]), "q": float(np.max(n["q_Pa"])),
+            "q_end": float(n["q_Pa"][np.flatnonzero(zl)[-1]]),
+            "h_end": float(n["altitude_m"][np.flatnonzero(zl)[-1]]), "m": sol.final["mass_kg"]}
+
+
+def _row(label, vals, paper, dev=""):
+    cells = " ".join(f"{v:>10s}" for v in vals)
+    print(f"{label:36s} {cells} {paper:>12s}  {dev}")
 
 
 def main(*, show: bool = False, n_intervals: int = 150) -> H1PitchResult:
@@ -86,41 +124,66 @@ def main(*, show: bool = False, n_intervals: int = 150) -> H1PitchResult:
     """
     v = load_vehicle("h1_class")
     opts = AscentOptions(n_intervals=n_intervals)
-    calm = optimise_ascent(v, options=opts)
-    winter = optimise_ascent(v, wind=winter_wind(v.mission.launch_azimuth_rad), options=opts)
-    s = {"calm": _summary(calm), "winter": _summary(winter)}
+    wind = winter_wind(v.mission.launch_azimuth_rad)
+    sols = {"calm": optimise_ascent(v, options=opts),
+            "winter": optimise_ascent(v, wind=wind, options=opts),
+            "winter_q20": optimise_ascent(v, wind=wind,
+                                          options=opts.with_(zero_lift_q_fraction=0.2))}
+    s = {c: _summary(sol) for c, sol in sols.items()}
+    cases = tuple(s)
     print("H-I style pitch program (h1_class, lift-off to 180 x 250 km parking orbit)")
-    print(f"{'quantity':34s} {'calm':>10s} {'winter':>10s} {'Mori 1999':>14s}")
-    print(f"{'kick-turn start [s]':34s} {s['calm']['kick_start']:10.2f} "
-          f"{s['winter']['kick_start']:10.2f} {'8-12':>14s}")
-    print(f"{'kick-turn end [s]':34s} {s['calm']['kick_end']:10.2f} "
-          f"{s['winter']['kick_end']:10.2f} {'(Fig. 4)':>14s}")
-    for case in ("calm", "winter"):
-        ks = s[case]["kick_start"]
+    _row("quantity", ("calm", "winter", "winter q20"), "Mori 1999")
+    _row("kick-turn start [s]", [f"{s[c]['kick_start']:.2f}" for c in cases], "8-12")
+    for c in cases:
+        ks = s[c]["kick_start"]
         inside = PAPER["kick_start_s"][0] - 1e-6 <= ks <= PAPER["kick_start_s"][1] + 1e-6
-        print(f"  {case}: kick start {'inside' if inside else 'OUTSIDE'} Mori's 8-12 s window")
-    zl_dev = {c: s[c]["zl"] - PAPER["zero_lift_duration_s"] for c in s}
-    print(f"{'zero-lift duration [s]':34s} {s['calm']['zl']:10.1f} {s['winter']['zl']:10.1f} "
-          f"{'about 90':>14s}   deviation {zl_dev['calm']:+.1f} / {zl_dev['winter']:+.1f} s")
-    print(f"{'alpha_w peak in zero lift [deg]':34s} {s['calm']['aw']:10.2f} "
-          f"{s['winter']['aw']:10.2f} {'~0 / ~10':>14s}   deviation (winter, magnitude) "
-          f"{abs(s['winter']['aw']) - PAPER['alpha_w_winter_deg']:+.2f} deg")
-    print(f"{'peak dynamic pressure [kPa]':34s} {s['calm']['q'] / 1e3:10.2f} "
-          f"{s['winter']['q'] / 1e3:10.2f} {'-':>14s}")
-    print(f"{'mass at injection [kg]':34s} {s['calm']['m']:10.1f} {s['winter']['m']:10.1f} "
-          f"{'-':>14s}")
-    print("winter in-plane wind is a tailwind (westerly, azimuth 100 deg): alpha_w < 0")
+        print(f"  {c}: kick start {'inside' if inside else 'OUTSIDE'} Mori's 8-12 s window")
+    _row("kick-turn end [s]", [f"{s[c]['kick_end']:.2f}" for c in cases], "(Fig. 4)")
+    _row("zero-lift start [s]", [f"{s[c]['zl_start']:.2f}" for c in cases], "after kick")
+    pinned = [c for c in cases if abs(s[c]["zl_start"] - (v.stages[0].t_end_s - 0.05)) < 1e-3]
+    if pinned:
+        print(f"  {', '.join(pinned)}: the zero-lift start sits on its bound (0.05 s before the "
+              f"end of the first propulsion segment, {v.stages[0].t_end_s:g} s): the optimiser "
+              "would lengthen the free transition")
+    dev = " / ".join(f"{s[c]['zl'] - PAPER['zero_lift_duration_s']:+.1f}" for c in cases)
+    _row("zero-lift phase duration [s]", [f"{s[c]['zl']:.1f}" for c in cases], "about 90",
+         f"deviation {dev} s")
+    dev = " / ".join(f"{s[c]['from_kick'] - PAPER['zero_lift_duration_s']:+.1f}" for c in cases)
+    _row("kick end to zero-lift end [s]", [f"{s[c]['from_kick']:.1f}" for c in cases],
+         "about 90", f"deviation {dev} s")
+    _row("q at zero-lift end [kPa]", [f"{s[c]['q_end'] / 1e3:.2f}" for c in cases],
+         "'decreased'")
+    _row("altitude at zero-lift end [km]", [f"{s[c]['h_end'] / 1e3:.1f}" for c in cases], "-")
+    _row("alpha_w peak, lvctl sign [deg]", [f"{s[c]['aw']:.2f}" for c in cases], "-",
+         "(headwind positive)")
+    w = s["winter"]
+    _row("alpha_w peak, Mori's sign [deg]", [f"{-s[c]['aw']:.2f}" for c in cases], "~0 / ~10",
+         f"deviation (winter) {-w['aw'] - PAPER['alpha_w_winter_deg']:+.2f} deg")
+    print(f"  winter alpha_w peak at {w['aw_t']:.1f} s, {w['aw_h'] / 1e3:.1f} km, "
+          f"V = {w['aw_v']:.0f} m/s, in-plane tailwind "
+          f"{-float(np.interp(w['aw_h'], *wind)):.1f} m/s")
+    scale = PAPER["alpha_w_winter_deg"] / abs(w["aw"])
+    print(f"  |alpha_w| = 10 deg would need about {scale:.2f} x this wind (alpha_w scaled "
+          f"linearly; jet core {scale * WINTER_WESTERLY_M_S.max():.0f} m/s instead of "
+          f"{WINTER_WESTERLY_M_S.max():.0f}) or a slower vehicle at the jet altitude")
+    _row("peak dynamic pressure [kPa]", [f"{s[c]['q'] / 1e3:.2f}" for c in cases], "-")
+    _row("mass at injection [kg]", [f"{s[c]['m']:.1f}" for c in cases], "-")
+    print("winter in-plane wind is a tailwind (westerly, azimuth 100 deg): alpha_w < 0 in "
+          "lvctl's sign, the attitude leads the Earth-relative path upward")
     if show:
         from lvctl.plot.trajectory import plot_ascent
 
-        plot_ascent(winter, path="h1_pitch_program.png",
+        plot_ascent(sols["winter"], path="h1_pitch_program.png",
                     title="h1_class winter program (cf. Mori 1999 Fig. 4)")
     return H1PitchResult(
-        calm=calm, winter=winter,
+        calm=sols["calm"], winter=sols["winter"], winter_q20=sols["winter_q20"],
         kick_start_s={c: s[c]["kick_start"] for c in s},
         kick_end_s={c: s[c]["kick_end"] for c in s},
+        zero_lift_start_s={c: s[c]["zl_start"] for c in s},
         zero_lift_duration_s={c: s[c]["zl"] for c in s},
+        kick_end_to_zero_lift_end_s={c: s[c]["from_kick"] for c in s},
         alpha_w_peak_deg={c: s[c]["aw"] for c in s},
+        alpha_w_peak_altitude_m={c: s[c]["aw_h"] for c in s},
         q_peak_Pa={c: s[c]["q"] for c in s},
         final_mass_kg={c: s[c]["m"] for c in s})
 

@@ -10,7 +10,9 @@ ARGS = ["saturn_v_class", "--n-intervals", "40", "--target-altitude-m", "72800",
 def test_cli_writes_program_plot_and_nodes(tmp_path, capsys):
     out, nodes, png = tmp_path / "pitch.csv", tmp_path / "nodes.csv", tmp_path / "asc.png"
     wind = tmp_path / "wind.csv"
-    write_table(wind, {"altitude_m": [0, 5000, 11000, 20000], "wind_m_s": [0, 5, 15, 5]})
+    # the mean wind of test_trajectory_optimise.py: the same compiled kernels serve both
+    write_table(wind, {"altitude_m": [0.0, 3000.0, 8000.0, 11000.0, 14000.0, 20000.0, 30000.0],
+                       "wind_m_s": [0.0, -5.0, -18.0, -25.0, -18.0, -8.0, 0.0]})
     code = main(["optimise-pitch", *ARGS, "--wind", str(wind), "--out", str(out),
                  "--nodes-out", str(nodes), "--plot", str(png)])
     assert code == 0

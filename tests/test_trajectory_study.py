@@ -13,8 +13,8 @@ import h1_pitch_program  # noqa: E402
 def test_h1_pitch_program_study(capsys):
     r = h1_pitch_program.main(n_intervals=110)
     out = capsys.readouterr().out
-    assert "Mori 1999" in out and "zero-lift duration" in out
-    for case in ("calm", "winter"):
+    assert "Mori 1999" in out and "zero-lift phase duration" in out and "Mori's sign" in out
+    for case in ("calm", "winter", "winter_q20"):
         # Mori section 3: kick turn 8-12 s after lift-off
         assert 8.0 - 1e-6 <= r.kick_start_s[case] <= 12.0 + 1e-6
         # orbit injection met (mission: 180 x 250 km)
@@ -25,6 +25,15 @@ def test_h1_pitch_program_study(capsys):
         assert np.degrees(np.abs(sol.nodes["alpha_rad"][zl])).max() < 0.05
     # "about 90 s" of zero-lift turn: within a factor band (our q-fraction rule is ours)
     assert 50.0 < r.zero_lift_duration_s["winter"] < 130.0
-    # winter westerly: |alpha_w| of several degrees (Mori: nearly 10), calm: zero
+    assert 50.0 < r.kick_end_to_zero_lift_end_s["winter"] < 130.0
+    # ending the zero-lift turn at 20 % of the peak q instead of 10 % shortens it
+    assert r.zero_lift_duration_s["winter_q20"] < r.zero_lift_duration_s["winter"] - 5.0
+    # winter westerly over an eastward launch is a tailwind: lvctl's alpha_w < 0 and the
+    # zero-lift attitude lies above the Earth-relative flight path (theta > gamma)
     assert abs(r.alpha_w_peak_deg["calm"]) < 1e-3
-    assert 4.0 < abs(r.alpha_w_peak_deg["winter"]) < 15.0
+    assert -15.0 < r.alpha_w_peak_deg["winter"] < -4.0
+    zl = r.winter.in_phase("zero_lift")
+    n = r.winter.nodes
+    assert np.all(n["theta_rad"][zl] >= n["gamma_rad"][zl] - 1e-6)
+    # the peak lies near the jet core of the profile (11-12 km): between 5 and 16 km
+    assert 5e3 < r.alpha_w_peak_altitude_m["winter"] < 16e3

@@ -15,24 +15,20 @@ Mori, H. (1999), section 3, eq. 17, Fig. 4.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
 from lvctl.errors import SolveError
 from lvctl.models.ascent import ascent_model
+from lvctl.trajectory.kernels import shooting_kernels
 from lvctl.trajectory.options import AscentOptions, resolve_targets
-from lvctl.trajectory.phases import (
-    TIME_NAMES,
-    build_phases,
-    natural_kick_end,
-    rk4_step,
-    roll_out,
-    state_scale,
-)
+from lvctl.trajectory.phases import TIME_NAMES, build_phases, state_scale
 from lvctl.trajectory.problem import solve_nlp
 from lvctl.trajectory.program import PitchProgram
 from lvctl.trajectory.segments import vehicle_segments
 from lvctl.trajectory.solution import AscentSolution
+from lvctl.trajectory.warmstart import RollOut
 
 __all__ = ["optimise_ascent"]
 
@@ -114,7 +110,10 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         model = ascent_model(vehicle, wind=wind, rotating=opts.rotating_earth)
     segs = vehicle_segments(vehicle, last_stage=tg.stage)
     m0 = vehicle.liftoff_mass_kg
-    step = rk4_step(model, m0)
+    t_start = time.perf_counter()
+    kern = shooting_kernels(model, m0, compile=opts.compile_kernels)
+    t_kern = time.perf_counter() - t_start
+    roller = RollOut(model, m0, functions=(kern.R_c, kern.K_c))
     t_bo = segs[-1].t1_s
     tk = 0.5 * (tg.kick_start_min_s + tg.kick_start_max_s)
     times = {"t_kick_s": tk, "t_kick_end_s": tk + _KICK_DURATION0_S,
@@ -130,7 +129,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
 
     def fly(rate, tms, hold=None, n=n_guess):
         ph = build_phases(segs, tms, n_intervals=n, fixed=fixed)
-        Z, R = roll_out(model, ph, tms, m0, kick_rate_rad_s=rate, hold_stage=hold, step=step)
+        Z, R = roller.roll_out(ph, tms, kick_rate_rad_s=rate, hold_stage=hold)
         t, x, th, _, out, _ = _node_series(model, ph, [z * state_scale(m0)[:, None] for z in Z],
                                            R, tms)
         return ph, Z, R, t, x, out
@@ -142,8 +141,8 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         return float(q[i]), float(t[i]), (float(t[after[0]]) if after.size else t_bo - 0.5)
 
     def kick_end(rate):
-        return natural_kick_end(model, segs, tk, rate, m0, kick_duration_s=_KICK_DURATION0_S,
-                                duration_max_s=opts.transition_max_s, step=step)
+        return roller.kick_end(segs, tk, rate, kick_duration_s=_KICK_DURATION0_S,
+                               duration_max_s=opts.transition_max_s)
 
     def aim(rate):
         tms = dict(times)
@@ -167,6 +166,8 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
 
     # scan the kick rate, then bisect the first bracket (too weak -> too strong)
     scan = np.linspace(math.radians(0.02), opts.kick_rate_max_rad_s, 13)
+    roller.kick_ends(segs, tk, scan, kick_duration_s=_KICK_DURATION0_S,
+                     duration_max_s=opts.transition_max_s)  # all scan rates in one call
     with np.errstate(all="ignore"):
         f = [aim(r) for r in scan]
         rate = scan[int(np.argmin(np.abs(f)))]
@@ -195,13 +196,15 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         times["t_cutoff_s"] = t_bo
     phases, Z0, R0, *_ = fly(rate, times, hold, opts.n_intervals)
     bounds = _time_bounds(segs, times, fixed, tg, opts, t_pk)
+    t_warm = time.perf_counter() - t_start - t_kern
     orbit_target = None
     if tg.kind == "orbit":
         mu, R = model.planet.mu_m3_s2, model.planet.radius_m
         rp, ra = R + tg.perigee_m, R + tg.apogee_m
         orbit_target = (-mu / (rp + ra), 2.0 * mu * rp * ra / (rp + ra))
     res = solve_nlp(model, phases, tg, opts, times=times, bounds=bounds, Z0=Z0, R0=R0,
-                    kick_rate0=rate, m0_kg=m0, q_ref_Pa=q_pk, orbit_target=orbit_target)
+                    kick_rate0=rate, m0_kg=m0, q_ref_Pa=q_pk, orbit_target=orbit_target,
+                    kernels=kern)
     t, x, th, rates, out, modes = _node_series(model, phases, res["Z"], res["R"], res["times"])
     times = res["times"]
     nodes = _series(t, x, th, rates, out)
@@ -217,7 +220,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
              "gamma_rad": float(x[3, -1]), "mass_kg": float(x[4, -1]),
              "inertial_speed_m_s": float(orb[1]), "perigee_m": float(orb[4]),
              "apogee_m": float(orb[5])}
-    stats = dict(res["stats"])
+    stats = dict(res["stats"], t_warm_start_s=t_warm, t_kernels_s=t_kern)
     return AscentSolution(vehicle_name=vehicle.name, nodes=nodes, phase=modes, grid=gridd,
                           program=program, times=times,
                           kick_rate_rad_s=res["kick_rate_rad_s"], final=final, targets=tg,

@@ -71,6 +71,11 @@ class AscentOptions:
         IPOPT iteration limit.
     verbose : bool
         Print IPOPT's log.
+    compile_kernels : bool
+        Compile the per-interval derivative kernels to C with the system compiler and
+        cache them (:mod:`lvctl.trajectory.kernels`; about seven times faster IPOPT
+        iterations, a few seconds the first time for a new vehicle or wind). False, or
+        no compiler: CasADi's virtual machine (same results).
     """
 
     target_kind: str | None = None
@@ -102,6 +107,7 @@ class AscentOptions:
     tol: float = 1e-9
     max_iter: int = 300
     verbose: bool = False
+    compile_kernels: bool = True
 
     def __post_init__(self):
         if self.zero_lift_end not in ("q_fraction", "time"):

@@ -6,7 +6,10 @@ pitch rate is constant on each interval (zero in the vertical rise and coasts, t
 shared kick rate in the kick turn, free in the zero-lift and free phases). The
 zero-lift turn is ``alpha = 0`` at every node; path limits on ``q``, ``q alpha`` and the
 axial acceleration at every node; mass drops at phase joints; the objective is the
-final mass. Opti is expanded to SX before IPOPT (``expand=True``).
+final mass. IPOPT gets an exact constraint Jacobian and Lagrangian Hessian assembled
+from per-interval kernels (:mod:`.kernels`, compiled to C when a compiler exists):
+the constraints are linear in the interval predictions and node outputs, whose inputs
+are affine in the decision variables.
 
 References
 ----------
@@ -23,31 +26,21 @@ import casadi as ca
 import numpy as np
 
 from lvctl.errors import SolveError
-from lvctl.trajectory.phases import TIME_NAMES, rk4_step, state_scale
+from lvctl.trajectory.kernels import shooting_kernels
+from lvctl.trajectory.phases import TIME_NAMES, state_scale
 
 __all__ = ["solve_nlp"]
 
 _T_SCALE = 100.0
-_EXPAND = False
 _IPOPT_EXTRA: dict = {}
+_WARM = {"warm_start_init_point": "yes", "mu_init": 1e-6, "warm_start_bound_push": 1e-9,
+         "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push": 1e-9}
 _DEG = math.pi / 180.0
 _OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
-def _node_out(model, m0_kg):
-    sc = state_scale(m0_kg)
-    z = ca.SX.sym("z", 6)
-    t = ca.SX.sym("t")
-    par = ca.SX.sym("par", 7)
-    x = z * sc
-    thr = par[0] + par[1] * (t - par[2])
-    prop = ca.vertcat(thr * par[3], thr * par[4], thr * par[5], par[6])
-    y = model.out(x[0:5], x[5], prop)
-    return ca.Function("node_out", [z, t, par], [ca.vertcat(y[0], y[2], y[4], y[5])])
-
-
 def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_kg,
-              q_ref_Pa, orbit_target=None):
+              q_ref_Pa, orbit_target=None, kernels=None):
     """Build and solve the NLP; return a dict of numeric results.
 
     Raises
@@ -107,11 +100,15 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         if isinstance(ph.t0, str) or isinstance(ph.t1, str):
             add(f"duration[{p}:{ph.mode}]", b - a, 0.05, math.inf)
     N = sum(ph.n for ph in phases)
-    F = rk4_step(model, m0_kg).map(N)
+    t_kern = time.perf_counter()
+    kern = kernels if kernels is not None else shooting_kernels(model, m0_kg,
+                                                                compile=opts.compile_kernels)
+    t_kern = time.perf_counter() - t_kern
     z_start = ca.horzcat(*[Z[:, :-1] for Z in Zs])
     z_end = ca.horzcat(*[Z[:, 1:] for Z in Zs])
-    pred = F(z_start, ca.horzcat(*rate_rows), ca.horzcat(*t0s), ca.horzcat(*dts),
-             ca.horzcat(*pars))
+    W = ca.vertcat(z_start, ca.horzcat(*rate_rows), ca.horzcat(*t0s), ca.horzcat(*dts))
+    P = ca.DM(ca.horzcat(*pars))
+    pred = kern.F.map(N)(W, P)
     add("defects", ca.vec(pred - z_end), 0.0, 0.0)
     z0 = np.array([0.0, 0.0, 0.0, 0.5 * math.pi, m0_kg, 0.5 * math.pi]) / sc
     add("initial_state", Zs[0][:, 0] - z0, 0.0, 0.0)
@@ -122,7 +119,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     # outputs at every node
     Zn = ca.horzcat(*Zs)
     n_nodes = Zn.shape[1]
-    Y = _node_out(model, m0_kg).map(n_nodes)(Zn, ca.horzcat(*node_t), ca.horzcat(*node_par))
+    V = ca.vertcat(Zn, ca.horzcat(*node_t))
+    Pn = ca.DM(ca.horzcat(*node_par))
+    Y = kern.Y.map(n_nodes)(V, Pn)
     off = 0
     zl_last = None
     for p, ph in enumerate(phases):
@@ -142,8 +141,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     q_par = opti.parameter()
     opti.set_value(q_par, q_ref_Pa)
     if opts.zero_lift_end == "q_fraction" and zl_last is not None:
-        add("zero_lift_end_q", Y[0, zl_last] / q_par, opts.zero_lift_q_fraction,
-            opts.zero_lift_q_fraction)
+        # (q_end - fraction * q_peak) / q_peak0: linear in Y with constant coefficients
+        add("zero_lift_end_q", Y[0, zl_last] / q_ref_Pa - opts.zero_lift_q_fraction * q_par /
+            q_ref_Pa, 0.0, 0.0)
     # state bounds
     # never pitch back past vertical (with a tailwind at low speed the air-relative
     # velocity can point uprange: the zero-lift attitude would flip the vehicle over)
@@ -186,7 +186,8 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     opti.minimize(J)
     ipopt = {"tol": opts.tol, "max_iter": opts.max_iter, "print_level": 5 if opts.verbose else 0,
              "sb": "yes", "constr_viol_tol": 1e-9, "mu_strategy": "adaptive", **_IPOPT_EXTRA}
-    opti.solver("ipopt", {"expand": _EXPAND, "print_time": False}, ipopt)
+    derivs = _derivative_functions(opti, kern, (pred, W, P), (Y, V, Pn))
+    opti.solver("ipopt", {"expand": False, "print_time": False, **derivs}, ipopt)
     if opts.verbose:
         init = opti.initial()
         for name, expr, lb, ub in groups:
@@ -223,6 +224,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         opti.set_value(q_par, q_ref)
         opti.set_initial(sol.value_variables())
         opti.set_initial(opti.lam_g, sol.value(opti.lam_g))
+        if passes == 1 and _WARM:  # primal-dual warm start of IPOPT for the re-solves
+            opti.solver("ipopt", {"expand": False, "print_time": False, **derivs},
+                        {**ipopt, **_WARM})
     t_done = time.perf_counter()
     val = sol.value
     worst = _worst(val, groups)
@@ -234,7 +238,8 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         "stats": {"return_status": status,
                   "t_build_s": t_solve - t_build, "t_solve_s": t_done - t_solve,
                   "worst_constraint": worst, "n_intervals": N, "passes": passes,
-                  "iterations": iters, "t_ipopt_s": t_ipopt, "q_peak_Pa": q_new},
+                  "iterations": iters, "t_ipopt_s": t_ipopt, "q_peak_Pa": q_new,
+                  "kernels": kern.source, "t_kernels_s": t_kern},
     }
 
 
@@ -250,3 +255,80 @@ def _worst(value, groups) -> str:
             i = int(np.nanargmax(viol))
             best, where = float(viol[i]), f"{name}[{i}] violated by {viol[i]:.3g}"
     return where
+
+
+def _blockdiag(M, n_cols: int):
+    """Block-diagonal matrix of the ``n_cols``-wide blocks of the row of blocks ``M``."""
+    return ca.diagcat(*ca.horzsplit(M, n_cols))
+
+
+def _derivative_functions(opti, kern, shoot, nodes) -> dict:
+    """IPOPT's constraint Jacobian and Lagrangian Hessian from the per-interval kernels.
+
+    The constraints are linear in the shooting predictions
+    ``pred = F(W)`` and the node outputs ``Y(V)``, whose inputs are affine in the decision
+    vector ``x`` (``W = A x + a``, ``V = B x + b``). With ``g = g_s(x, pred, Y)``:
+    ``dg/dx = dg_s/dx + G_F diag(JF) A + G_Y diag(JY) B`` and the Lagrangian Hessian is
+    ``A^T diag(HF(lam_pred)) A + B^T diag(HY(lam_Y)) B + d2(lam^T g_s)/dx2`` with
+    ``lam_pred = G_F^T lam`` (likewise for ``Y``); the last term holds the remaining
+    nonlinear constraints (orbit targets). If ``G_F`` and ``G_Y`` are constant (they
+    are in :func:`solve_nlp`), the Jacobian's nonzeros are computed as constant sparse
+    matrices times the kernel outputs plus the remaining term.
+    """
+    x, p, g = opti.x, opti.p, opti.g
+    pred, W, P = shoot
+    Y, V, Pn = nodes
+    Fs = ca.MX.sym("pred", *pred.shape)
+    Ys = ca.MX.sym("Y", *Y.shape)
+    g_s = ca.graph_substitute(g, [pred, Y], [Fs, Ys])
+    lam_f = ca.MX.sym("lam_f")
+    lam_g = ca.MX.sym("lam_g", g.numel())
+    n, m = W.shape[1], V.shape[1]
+    x0, p0 = ca.DM.zeros(x.shape), ca.DM.zeros(p.shape)
+    GF, GY = ca.jacobian(g_s, ca.vec(Fs)), ca.jacobian(g_s, ca.vec(Ys))
+    constant = not ca.depends_on(ca.vertcat(ca.vec(GF), ca.vec(GY)), ca.vertcat(x, p))
+    consts = ca.Function("consts", [x, p], [ca.jacobian(ca.vec(W), x), ca.jacobian(ca.vec(V), x)]
+                         + ([GF, GY] if constant else []))
+    A, B, *G = (ca.DM(v) for v in consts(x0, p0))
+    if constant:
+        GF, GY = G
+    JFm, JYm = kern.JF.map(n)(W, P), kern.JY.map(m)(V, Pn)
+    if constant:  # nonzeros = constant sparse matrices times the kernel outputs
+        JFs = ca.MX.sym("JF", JFm.sparsity())
+        JYs = ca.MX.sym("JY", JYm.sparsity())
+        jac = _linear_in(ca.jacobian(g_s, x),
+                         [(GF, JFs, 9, A, JFm), (GY, JYs, 7, B, JYm)], [x, p], x0, p0)
+    else:  # coefficients depending on parameters: sparse products at every evaluation
+        jac = (ca.jacobian(g_s, x) + ca.mtimes(GF, ca.mtimes(_blockdiag(JFm, 9), A))
+               + ca.mtimes(GY, ca.mtimes(_blockdiag(JYm, 7), B)))
+    lam_F = ca.reshape(ca.mtimes(GF.T, lam_g), 6, n)
+    lam_Y = ca.reshape(ca.mtimes(GY.T, lam_g), 4, m)
+    hess = ca.triu(ca.mtimes(A.T, ca.mtimes(_blockdiag(kern.HF.map(n)(W, P, lam_F), 9), A))
+                   + ca.mtimes(B.T, ca.mtimes(_blockdiag(kern.HY.map(m)(V, Pn, lam_Y), 7), B))
+                   + ca.hessian(lam_f * opti.f + ca.dot(lam_g, g_s), x)[0])
+    g_fast = ca.graph_substitute(g, [pred, Y], [kern.F_c.map(n)(W, P), kern.Y_c.map(m)(V, Pn)])
+    jac, hess = ca.graph_substitute([jac, hess], [Fs, Ys], [pred, Y])
+    return {"jac_g": ca.Function("nlp_jac_g", [x, p], [g_fast, jac]),
+            "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess])}
+
+
+def _linear_in(rest, parts, args, *vals):
+    """``rest + sum_k G_k blockdiag(K_k) M_k`` as constant matrices times kernel outputs.
+
+    Each part ``(G, Ks, w, M, K)``: ``K`` the mapped kernel output (``w``-wide blocks),
+    ``Ks`` a symbol of its sparsity, ``G`` and ``M`` constant. The result has the
+    sparsity of the sum and is evaluated as ``rest`` plus one sparse product per part.
+    """
+    expr = rest
+    for G, Ks, w, M, _ in parts:
+        expr = expr + ca.mtimes(G, ca.mtimes(_blockdiag(Ks, w), M))
+    sp = expr.sparsity()
+    nz = expr.nz[:]
+    syms = [Ks for _, Ks, _, _, _ in parts]
+    mats = ca.Function("lin_maps", args + syms, [ca.jacobian(nz, Ks) for Ks in syms])
+    zeros = [ca.DM(Ks.sparsity(), 0.0) for Ks in syms]
+    Ms = [ca.DM(v) for v in mats(*vals, *zeros)]
+    out = ca.project(rest, sp).nz[:]
+    for Mk, (_, _, _, _, K) in zip(Ms, parts, strict=True):
+        out = out + ca.mtimes(Mk, ca.vec(K))
+    return ca.MX(sp, out)

@@ -59,7 +59,9 @@ class AscentSolution:
     targets : ResolvedTargets
     stats : dict
         ``return_status``, ``iterations``, ``t_build_s``, ``t_solve_s``, ``t_ipopt_s``,
-        ``worst_constraint``, ``n_intervals``, ``passes`` (re-solves of the zero-lift end).
+        ``worst_constraint``, ``n_intervals``, ``passes`` (re-solves of the zero-lift end),
+        ``t_warm_start_s``, ``kernels`` (how the derivative kernels were obtained:
+        ``compiled``, ``cache``, ``memory`` or ``virtual machine``), ``t_kernels_s``.
     """
 
     vehicle_name: str
