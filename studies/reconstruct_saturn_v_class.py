@@ -80,6 +80,7 @@ class Layout:
     sic_dry_kg: float = 131.0e3  # S-IC dry mass (public Saturn V figure)
     engine_kg: float = 5 * 8.4e3  # five F-1 engines, 8.4 t each (public)
     mixture_ratio: float = 2.27  # LOX/RP-1 by mass (public F-1 figure)
+    bulkhead_ratio: float = 0.7071  # tank bottom bulkhead height / radius (assumed ellipsoidal)
 
 
 LAY = Layout()
@@ -142,12 +143,16 @@ def mass_properties(t: float) -> tuple[float, float, float]:
 
 
 def slosh_tables(t: np.ndarray, accel_m_s2: np.ndarray) -> dict[str, dict[str, np.ndarray]]:
-    """First-mode slosh of each S-IC tank (Abramson, flat-bottomed cylinder).
+    """First-mode slosh of each S-IC tank (Abramson; cylinder with elliptical bottom).
 
     Mass scaled so the lift-off values equal Sleeper's 181,000 kg (forward, LOX)
-    and 128,000 kg (aft, fuel); frequency from the axial acceleration.
+    and 128,000 kg (aft, fuel); frequency from the axial acceleration, with the
+    flat-bottomed frequency floored at the bowl limit of the tank's elliptical
+    bottom bulkhead (``LAY.bulkhead_ratio``) as it empties: without the floor the
+    frequency would fall to 0.11 Hz at burnout, onto the rigid control frequency,
+    which the bulkhead of a real S-IC tank does not allow.
     """
-    from lvctl.vehicle.slosh import cylinder_first_mode
+    from lvctl.vehicle.slosh import cylinder_first_mode, domed_cylinder_first_mode
 
     R = LAY.radius
     out = {}
@@ -157,7 +162,7 @@ def slosh_tables(t: np.ndarray, accel_m_s2: np.ndarray) -> dict[str, dict[str, n
              ("fuel_aft", fuel, fuel0, LAY.fuel_bottom, LAY.fuel_top, 128000.0)]
     for name, liq, liq0, bottom, top, m_sleeper in specs:
         h = np.maximum((top - bottom) * liq / liq0, 0.05)
-        mode = cylinder_first_mode(R, h, accel_m_s2)
+        mode = domed_cylinder_first_mode(R, h, accel_m_s2, bulkhead_ratio=LAY.bulkhead_ratio)
         frac0 = cylinder_first_mode(R, top - bottom, 1.0).mass_fraction
         scale = m_sleeper / (liq0 * frac0)
         out[name] = {"mass_kg": scale * liq * mode.mass_fraction,
@@ -312,7 +317,7 @@ def render(*, nominal: dict | None = None, ei_scale: float | None = None) -> str
         T.table("slosh", array=True, comment=(
             f"{name}: [S] 12,400 / 8,800 slug at lift-off, damping 0.005; [R] mass, station and\n"
             "frequency versus time from Abramson's flat-bottom cylinder with the axial\n"
-            "acceleration"))
+            "acceleration, floored at the elliptical bottom bulkhead's bowl limit a/R_c"))
         T.kv("name", name)
         T.kv("t_s", [float(t) for t in st])
         for k in ("mass_kg", "station_m", "freq_hz", "damping"):

@@ -35,6 +35,7 @@ __all__ = ["main"]
 FILTER = Path(__file__).resolve().parents[1] / "lvctl" / "examples" / "saturn_v_filter.toml"
 
 
+
 def _row(s):
     modes = " ".join(f"{g:+6.1f}/{p:+5.0f}{'g' if st == 'gain' else 'p' if st == 'phase' else '!'}"
                      for g, p, st in zip(s.mode_gain_db, s.mode_phase_deg, s.mode_status,
@@ -67,20 +68,30 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
     from lvctl.autopilot import design_schedule, rigid_coefficients
     from lvctl.filters import digital_accuracy, sleeper_lag_filter
     from lvctl.filters.io import read_filter
+    from lvctl.stability.signoff_guidance import DriftGuidance
     from lvctl.stability.signoff_run import guidance_failures, vehicle_signoff
 
     v = examples.load("saturn_v_class")
     t = np.linspace(1.0, 150.45, int(n_slices))
-    sched = design_schedule(rigid_coefficients(v, v.nominal, np.linspace(1.0, 150.45, 60)),
-                            omega_c=0.8, zeta_c=0.5, law="drift-minimum",
-                            accelerometer_station_m=v.sensors.accelerometer_m)
     ff = read_filter(filter_path or FILTER)
+    tg = ff.schedule
+    law = tg.law if tg is not None else "drift-minimum"
+    sched = design_schedule(rigid_coefficients(v, v.nominal, np.linspace(1.0, 150.45, 150)),
+                            omega_c=tg.omega_rule() if tg is not None else 0.8,
+                            zeta_c=tg.zeta_rule() if tg is not None else 0.5, law=law,
+                            accelerometer_station_m=None if law == "attitude"
+                            else v.sensors.accelerometer_m,
+                            **({"fit": None} if tg is not None else {}))
     F, H = ff.forward_filter(), ff.channel_filters()
     T = ff.sample_time_s or 0.025
-    so = vehicle_signoff(v, sched, t, filter=F, channel_filters=H, sample_time_s=T)
+    so = vehicle_signoff(v, sched, t, filter=F, channel_filters=H, sample_time_s=T,
+                         guidance=DriftGuidance(omega_rad_s=(
+                             tg.guidance_omega_rad_s if tg and tg.guidance_omega_rad_s
+                             else 0.1)))
     r = so.nominal
-    print(f"saturn_v_class sign-off: {t.size} slices, T_c = {T * 1e3:g} ms, drift-minimum "
-          f"schedule, filter {Path(ff.path).name} ({len(ff.forward)} forward sections, "
+    src = "targets of the filter file" if tg is not None else "omega_c 0.8, zeta_c 0.5"
+    print(f"saturn_v_class sign-off: {t.size} slices, T_c = {T * 1e3:g} ms, {law} "
+          f"schedule ({src}), filter {Path(ff.path).name} ({len(ff.forward)} forward sections, "
           f"channels {sorted(ff.channels)})")
     names = " ".join(f"{n[:14]:>14s}" for n in r.loops.mode_names)
     print("   t_s  stab  GMlo   GMhi    PM  min|GM| min|PM|  DM_ms  disk  "

@@ -29,6 +29,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="target damping: one value, or values at --t-table")
     p.add_argument("--t-table", type=float, nargs="+",
                    help="flight times [s] of multi-valued --omega-c / --zeta-c tables")
+    p.add_argument("--targets", help="filter file whose [schedule] table gives the law and the "
+                   "omega_c / zeta_c targets (lvctl codesign); replaces --law, --omega-c, "
+                   "--zeta-c, --t-table and keeps the slice designs unfitted (the targets were "
+                   "searched for them)")
     p.add_argument("--slices", type=int, default=150, help="number of time slices")
     p.add_argument("--t-start", type=float, help="first slice [s] (default: trajectory start)")
     p.add_argument("--t-end", type=float, help="last slice [s] (default: trajectory end)")
@@ -77,12 +81,25 @@ def run(args: argparse.Namespace) -> int:
                else vehicle.sensors.accelerometer_m)
     if args.law == "attitude":
         station = None  # no accelerometer in the law
+    if args.targets:
+        from lvctl.filters.io import read_filter
+
+        tg = read_filter(args.targets).schedule
+        if tg is None:
+            raise InputError(f"{args.targets}: --targets needs a [schedule] table (lvctl "
+                             "codesign writes one)")
+        args.law = tg.law
+        args.no_fit = True
+        omega_c, zeta_c = tg.omega_rule(), tg.zeta_rule()
+        if tg.law == "attitude":
+            station = None
+    else:
+        omega_c = _target(args.omega_c, args.t_table, "omega-c")
+        zeta_c = _target(args.zeta_c, args.t_table, "zeta-c")
     kwargs = {"accelerometer_station_m": station, "blend": args.blend, "b0": args.b0}
     if args.no_fit:
         kwargs["fit"] = None
-    sched = design_schedule(coeffs, omega_c=_target(args.omega_c, args.t_table, "omega-c"),
-                            zeta_c=_target(args.zeta_c, args.t_table, "zeta-c"), law=args.law,
-                            **kwargs)
+    sched = design_schedule(coeffs, omega_c=omega_c, zeta_c=zeta_c, law=args.law, **kwargs)
     out = Path(args.out)
     sched.to_csv(out)
     png = Path(args.plot) if args.plot else out.with_suffix(".png")

@@ -50,7 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     q = p.add_argument_group("guidance loop (Mori Fig. 13)")
     q.add_argument("--no-guidance", action="store_true", help="skip the multirate check")
     q.add_argument("--guidance-ratio", type=int, default=20, help="N = T_g / T_c")
-    q.add_argument("--guidance-omega-rad-s", type=float, default=0.1)
+    q.add_argument("--guidance-omega-rad-s", type=float,
+                   help="drift-guidance bandwidth (default: the filter file's "
+                        "[schedule] guidance_omega_rad_s, else 0.1)")
     q.add_argument("--guidance-damping", type=float, default=0.7)
     q.add_argument("--guidance-q-pa", type=float, default=2000.0,
                    help="slices after max q below this dynamic pressure get the guidance check")
@@ -100,9 +102,12 @@ def run(args: argparse.Namespace) -> int:
                        check_slosh=args.check_slosh, min_delay_margin_s=args.min_delay_margin_s,
                        min_disk_margin=args.min_disk_margin,
                        drift_tolerance_rad_s=args.drift_tolerance_rad_s)
+    wg = args.guidance_omega_rad_s
+    if wg is None:
+        wg = (ff.schedule.guidance_omega_rad_s if ff and ff.schedule
+              and ff.schedule.guidance_omega_rad_s else 0.1)
     guid = None if args.no_guidance else DriftGuidance(
-        n_ratio=args.guidance_ratio, omega_rad_s=args.guidance_omega_rad_s,
-        damping=args.guidance_damping)
+        n_ratio=args.guidance_ratio, omega_rad_s=wg, damping=args.guidance_damping)
     so = vehicle_signoff(
         vehicle, sched, t, filter=ff.forward_filter() if ff else None,
         channel_filters=ff.channel_filters() if ff else None, sample_time_s=T,

@@ -18,6 +18,11 @@ Format (``version = 1``)::
     freq_hz = 0.15
     damping = 0.7
 
+    [schedule]                   # optional: the gain-schedule targets the filter was
+    law = "attitude"             # designed with (lvctl codesign); lvctl schedule --targets
+    t_s = [1.0, 75.0, 150.0]
+    omega_c_rad_s = [0.6, 0.9, 0.6]
+    zeta_c = [0.6, 0.6, 0.6]
     [design]                     # free information (numbers and strings), kept on rewrite
 
 Section kinds and their fields (all frequencies in Hz):
@@ -41,11 +46,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import control
+import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.filters import prototypes as _p
 
-__all__ = ["FilterSection", "FilterFile", "SECTION_KINDS", "read_filter", "write_filter"]
+__all__ = ["FilterSection", "FilterFile", "ScheduleTargets", "SECTION_KINDS", "read_filter",
+           "write_filter"]
 
 #: Section kind -> (required fields, builder).
 SECTION_KINDS = {
@@ -115,6 +122,79 @@ def _cascade(sections, where):
     return _p.cascade(*tfs) if len(tfs) > 1 else tfs[0]
 
 
+_LAWS = ("attitude", "drift-minimum", "load-relief")
+
+
+@dataclass(frozen=True)
+class ScheduleTargets:
+    """Gain-schedule targets a filter was designed with (the ``[schedule]`` table).
+
+    Attributes
+    ----------
+    law : {"attitude", "drift-minimum", "load-relief"}
+    t_s, omega_c_rad_s, zeta_c : tuple of float
+        Target table, linear between the times and constant outside.
+    guidance_omega_rad_s : float or None
+        Bandwidth of the drift guidance designed with this schedule (the outer loop
+        must stay well inside the attitude loop); ``None``: the sign-off default.
+    where : str
+        Source, for messages.
+    """
+
+    law: str
+    t_s: tuple
+    omega_c_rad_s: tuple
+    zeta_c: tuple
+    guidance_omega_rad_s: float | None = None
+    where: str = "schedule"
+
+    def __post_init__(self):
+        if self.law not in _LAWS:
+            raise InputError(f"{self.where}.law = {self.law!r}: not one of {list(_LAWS)}")
+        n = len(self.t_s)
+        for k in ("t_s", "omega_c_rad_s", "zeta_c"):
+            v = getattr(self, k)
+            if (not isinstance(v, (list, tuple)) or len(v) != n or n == 0 or not all(
+                    isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                    for x in v)):
+                raise InputError(f"{self.where}.{k} = {v!r}: need {max(n, 1)} finite numbers "
+                                 "(as many as t_s)")
+        t = np.asarray(self.t_s, dtype=float)
+        if np.any(np.diff(t) <= 0):
+            raise InputError(f"{self.where}.t_s = {list(self.t_s)!r} must increase")
+        if min(self.omega_c_rad_s) <= 0:
+            raise InputError(f"{self.where}.omega_c_rad_s = {list(self.omega_c_rad_s)!r} must be "
+                             "> 0")
+        if not all(0 < z < 1 for z in self.zeta_c):
+            raise InputError(f"{self.where}.zeta_c = {list(self.zeta_c)!r} must lie in (0, 1)")
+        g = self.guidance_omega_rad_s
+        if g is not None and (isinstance(g, bool) or not isinstance(g, (int, float))
+                              or not math.isfinite(g) or g <= 0):
+            raise InputError(f"{self.where}.guidance_omega_rad_s = {g!r} must be a finite "
+                             "number > 0")
+
+    def omega_rule(self):
+        """``omega_c(t)`` for :func:`lvctl.autopilot.design_schedule`."""
+        from lvctl.autopilot import target_table
+
+        return target_table(self.t_s, self.omega_c_rad_s, name=f"{self.where}.omega_c_rad_s")
+
+    def zeta_rule(self):
+        """``zeta_c(t)`` for :func:`lvctl.autopilot.design_schedule`."""
+        from lvctl.autopilot import target_table
+
+        return target_table(self.t_s, self.zeta_c, name=f"{self.where}.zeta_c")
+
+    def to_dict(self) -> dict:
+        """The TOML table."""
+        d = {"law": self.law, "t_s": [float(x) for x in self.t_s],
+             "omega_c_rad_s": [float(x) for x in self.omega_c_rad_s],
+             "zeta_c": [float(x) for x in self.zeta_c]}
+        if self.guidance_omega_rad_s is not None:
+            d["guidance_omega_rad_s"] = float(self.guidance_omega_rad_s)
+        return d
+
+
 @dataclass(frozen=True)
 class FilterFile:
     """A forward filter and channel filters, as read from / written to TOML.
@@ -127,6 +207,8 @@ class FilterFile:
     sample_time_s, prewarp_hz : float or None
     design : dict
         Free information.
+    schedule : ScheduleTargets or None
+        The gain-schedule targets the filter was designed with.
     path : str
         Source file (for messages), ``""`` if built in memory.
     """
@@ -137,6 +219,7 @@ class FilterFile:
     sample_time_s: float | None = None
     prewarp_hz: float | None = None
     design: dict = field(default_factory=dict)
+    schedule: ScheduleTargets | None = None
     path: str = ""
 
     def forward_filter(self) -> control.TransferFunction | None:
@@ -217,7 +300,7 @@ def read_filter(path: str | os.PathLike) -> FilterFile:
     if data.get("version") != 1:
         raise InputError(f"{p}: version = {data.get('version')!r}, expected 1")
     known = {"format", "version", "name", "description", "sample_time_s", "prewarp_hz",
-             "forward", "channels", "design"}
+             "forward", "channels", "design", "schedule"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise InputError(f"{p}: unknown keys {unknown}")
@@ -230,13 +313,26 @@ def read_filter(path: str | os.PathLike) -> FilterFile:
     design = data.get("design", {})
     if not isinstance(design, dict):
         raise InputError(f"{p}: design must be a table, got {design!r}")
+    sched = data.get("schedule")
+    if sched is not None:
+        if not isinstance(sched, dict):
+            raise InputError(f"{p}: schedule must be a table, got {sched!r}")
+        extra = sorted(set(sched) - {"law", "t_s", "omega_c_rad_s", "zeta_c",
+                                     "guidance_omega_rad_s"})
+        missing = sorted({"law", "t_s", "omega_c_rad_s", "zeta_c"} - set(sched))
+        if extra or missing:
+            raise InputError(f"{p}: schedule: missing fields {missing}, unknown fields {extra}")
+        sched = ScheduleTargets(law=str(sched["law"]), where=f"{p}: schedule",
+                                guidance_omega_rad_s=sched.get("guidance_omega_rad_s"), **{
+            k: tuple(sched[k]) if isinstance(sched[k], list) else sched[k]
+            for k in ("t_s", "omega_c_rad_s", "zeta_c")})
     ff = FilterFile(
         name=str(data.get("name", p.stem)),
         forward=_sections(data.get("forward", []), f"{p}: forward"),
         channels={m: _sections(v, f"{p}: channels.{m}") for m, v in ch.items()},
         sample_time_s=_num(data, "sample_time_s", str(p)),
         prewarp_hz=_num(data, "prewarp_hz", str(p)),
-        design=design, path=str(p),
+        design=design, schedule=sched, path=str(p),
     )
     return ff.validate()
 
@@ -267,6 +363,8 @@ def write_filter(path: str | os.PathLike, ff: FilterFile) -> Path:
     if ff.channels:
         doc["channels"] = {m: [{"kind": s.kind, **s.params} for s in v]
                            for m, v in ff.channels.items()}
+    if ff.schedule is not None:
+        doc["schedule"] = ff.schedule.to_dict()
     if ff.design:
         doc["design"] = dict(ff.design)
     with atomic_write(path) as fh:

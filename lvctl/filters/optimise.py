@@ -107,11 +107,15 @@ class FilterTemplate:
     build : callable
         Continuous SISO filter from keyword parameters.
     name : str
+    sections : callable, optional
+        ``sections(params) -> tuple of lvctl.filters.io.FilterSection``: the same
+        cascade as filter-file sections (for writing the designed filter).
     """
 
     params: tuple[FilterParam, ...]
     build: Callable[..., control.TransferFunction]
     name: str = "filter"
+    sections: Callable[[dict], tuple] | None = None
 
     def to_params(self, u: np.ndarray) -> dict[str, float]:
         """Map search coordinates (log10 where ``log``) to parameter values."""

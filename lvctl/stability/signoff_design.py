@@ -30,7 +30,8 @@ from lvctl.errors import InputError
 from lvctl.stability.signoff_loops import SampledLoops, sampled_loops
 
 __all__ = ["Dispersion", "DEFAULT_DISPERSIONS", "dispersed_plants", "design_windows",
-           "design_loops", "saturn_template", "saturn_sections", "design_bending_filter"]
+           "design_loops", "saturn_template", "saturn_sections", "allpass_template",
+           "allpass_sections", "design_bending_filter"]
 
 
 @dataclass(frozen=True)
@@ -202,7 +203,78 @@ def saturn_template(*, second_lead: bool = False):
 
         return cascade(*(sec.build() for sec in saturn_sections(p)), name="bending_filter")
 
-    return FilterTemplate(params=tuple(params), build=build, name="saturn_bending")
+    return FilterTemplate(params=tuple(params), build=build, name="saturn_bending",
+                          sections=saturn_sections)
+
+
+def allpass_template():
+    """Forward-filter template with a second-order all-pass for the first bending mode.
+
+    Phase stabilisation of a lightly damped first mode needs a large phase shift at
+    the mode (here about -150 deg) and little at the rigid crossover an octave or
+    three below. A resonant low-pass gives the shift but also a gain peak between the
+    crossover and the mode, where the loop is near -180 deg; the all-pass
+    ``(s^2 - 2 zeta w s + w^2) / (s^2 + 2 zeta w s + w^2)`` (unity gain, phase
+    ``-2 atan(2 zeta r / (1 - r^2))``, -180 deg at ``w``) gives the shift without the
+    gain. Then a low-pass for the higher modes and the actuator resonance, a notch
+    over the third mode and two lead/lag sections.
+
+    Returns
+    -------
+    lvctl.filters.FilterTemplate
+        Parameters ``ap_hz, ap_damping, low_pass2_hz, damping2, notch_hz,
+        notch_depth_db, notch_width_hz, lead_deg, lead_hz, lead2_deg, lead2_hz``.
+
+    References
+    ----------
+    Mori (1999), section 5 (phase stabilisation of the first bending mode).
+    """
+    import control
+
+    from lvctl.filters import FilterParam, FilterTemplate
+
+    params = (
+        FilterParam("ap_hz", 0.5, 2.5), FilterParam("ap_damping", 0.15, 1.2),
+        FilterParam("low_pass2_hz", 1.5, 9.0), FilterParam("damping2", 0.2, 1.0),
+        FilterParam("notch_hz", 3.0, 8.0), FilterParam("notch_depth_db", -30.0, -3.0, log=False),
+        FilterParam("notch_width_hz", 0.3, 4.0),
+        FilterParam("lead_deg", -60.0, 60.0, log=False), FilterParam("lead_hz", 0.1, 1.5),
+        FilterParam("lead2_deg", -60.0, 60.0, log=False), FilterParam("lead2_hz", 0.2, 3.0),
+    )
+
+    def build(**p) -> control.TransferFunction:
+        from lvctl.filters import cascade
+
+        return cascade(*(sec.build() for sec in allpass_sections(p)), name="bending_filter")
+
+    return FilterTemplate(params=params, build=build, name="allpass_bending",
+                          sections=allpass_sections)
+
+
+def allpass_sections(params: dict) -> tuple:
+    """Filter-file sections of an :func:`allpass_template` parameter set.
+
+    Parameters
+    ----------
+    params : dict
+
+    Returns
+    -------
+    tuple of lvctl.filters.io.FilterSection
+    """
+    from lvctl.filters.io import FilterSection
+
+    p = {k: float(v) for k, v in params.items()}
+    out = [FilterSection("biquad", {"zero_hz": p["ap_hz"], "zero_damping": -p["ap_damping"],
+                                    "pole_hz": p["ap_hz"], "pole_damping": p["ap_damping"]}),
+           FilterSection("low_pass_2", {"freq_hz": p["low_pass2_hz"], "damping": p["damping2"]}),
+           FilterSection("notch", {"freq_hz": p["notch_hz"], "depth_db": p["notch_depth_db"],
+                                   "width_hz": p["notch_width_hz"]})]
+    for key in ("lead", "lead2"):
+        if abs(p[f"{key}_deg"]) > 1e-3:
+            out.append(FilterSection("lead_lag", {"max_phase_deg": p[f"{key}_deg"],
+                                                  "at_hz": p[f"{key}_hz"]}))
+    return tuple(out)
 
 
 def design_bending_filter(

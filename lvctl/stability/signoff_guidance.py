@@ -39,7 +39,7 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.stability.multirate import multirate_closed_loop
-from lvctl.stability.signoff_loops import MEASUREMENTS, _controller, digital_filter, gain_matrix
+from lvctl.stability.signoff_loops import MEASUREMENTS, controller, digital_filter, gain_matrix
 
 __all__ = ["DriftGuidance", "GuidanceSlice", "inner_controller", "guidance_law",
            "guidance_signoff"]
@@ -140,7 +140,7 @@ def inner_controller(gains_row, *, sample_time_s: float, filter=None,
     _, *fwd = digital_filter(filter, T, prewarp_hz=prewarp_hz)
     chan = {m: digital_filter(h, T, prewarp_hz=prewarp_hz)[1:]
             for m, h in (channel_filters or {}).items() if h is not None}
-    Ak, Bk, Ck, Dk = (x[0] for x in _controller(g, chan, fwd))
+    Ak, Bk, Ck, Dk = (x[0] for x in controller(g, chan, fwd))
     Af, Bf, Cf, Df = fwd
     nh = Ak.shape[0] - Af.shape[0]
     b_c = np.zeros((Ak.shape[0], 1))

@@ -33,7 +33,7 @@ from lvctl.errors import InputError
 from lvctl.stability.sampled import zoh_discretise
 
 __all__ = ["MEASUREMENTS", "SampledLoops", "gain_matrix", "plant_modes", "digital_filter",
-           "sampled_loops"]
+           "discrete_plants", "close_law", "controller", "sampled_loops"]
 
 #: Measurements of the control law, in the order of the gains ``a0, a1, g2, b0``.
 MEASUREMENTS = ("theta_gyro", "q_gyro", "a_acc", "alpha")
@@ -198,8 +198,23 @@ def digital_filter(filt, dt_s: float, *, prewarp_hz: float | None = None):
     return dig, *(np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
 
 
-def _controller(g: np.ndarray, channels: dict, fwd) -> tuple[np.ndarray, ...]:
-    """Stacked digital law ``u = F_d (-sum_i g_i H_i y_i)`` from the four measurements."""
+def controller(g: np.ndarray, channels: dict, fwd) -> tuple[np.ndarray, ...]:
+    """Stacked digital law ``u = F_d (-sum_i g_i H_i y_i)`` from the four measurements.
+
+    Parameters
+    ----------
+    g : ndarray, shape (n, 4)
+        Gains per slice (:func:`gain_matrix`).
+    channels : dict of str to tuple
+        ``(Af, Bf, Cf, Df)`` of each filtered measurement (:func:`digital_filter`).
+    fwd : tuple
+        ``(Af, Bf, Cf, Df)`` of the forward filter.
+
+    Returns
+    -------
+    Ak, Bk, Ck, Dk : ndarray
+        Stacks of shapes ``(n, nk, nk)``, ``(n, nk, 4)``, ``(n, 1, nk)``, ``(n, 1, 4)``.
+    """
     n = g.shape[0]
     blocks = [channels.get(m) for m in MEASUREMENTS]
     sizes = [0 if b is None else b[0].shape[0] for b in blocks]
@@ -226,6 +241,71 @@ def _controller(g: np.ndarray, channels: dict, fwd) -> tuple[np.ndarray, ...]:
     Ck[:, 0, :nh], Ck[:, 0, nh:] = Df[0, 0] * eC, Cf[0]
     Dk[:, 0] = Df[0, 0] * eD
     return Ak, Bk, Ck, Dk
+
+
+def discrete_plants(plant, sample_time_s: float, *, delay_s: float = 0.0):
+    """Exact ZOH plants from ``beta_cmd`` to :data:`MEASUREMENTS` at every slice.
+
+    States nothing depends on (the drift ``z``: an integrator the law does not see)
+    are unobservable poles at ``s = 0`` of every loop and are left out.
+
+    Parameters
+    ----------
+    plant : lvctl.models.LinearModels
+    sample_time_s : float
+    delay_s : float
+        Computation delay (fractional allowed).
+
+    Returns
+    -------
+    Ad, Bd, Cd, Dd : ndarray
+        Stacks of shapes ``(n, nx, nx)``, ``(n, nx, 1)``, ``(n, 4, nx)``, ``(n, 4, 1)``.
+
+    References
+    ----------
+    Franklin, Powell & Workman (1998), 4.3.
+    """
+    names = list(plant.output_names)
+    missing = [m for m in MEASUREMENTS if m not in names]
+    if missing:
+        raise InputError(f"plant lacks measurement outputs {missing}")
+    im = [names.index(m) for m in MEASUREMENTS]
+    ib = list(plant.input_names).index("beta_cmd")
+    keep = np.flatnonzero(np.any(plant.A != 0, axis=(0, 1)) | np.any(plant.C[:, im] != 0,
+                                                                        axis=(0, 1)))
+    mats = []
+    for k in range(plant.A.shape[0]):
+        pk = control.ss(plant.A[k][np.ix_(keep, keep)], plant.B[k][keep, ib:ib + 1],
+                        plant.C[k][np.ix_(im, keep)], plant.D[k][im, ib:ib + 1])
+        pd = zoh_discretise(pk, float(sample_time_s), delay_s=delay_s)
+        mats.append(tuple(np.asarray(m, dtype=float) for m in (pd.A, pd.B, pd.C, pd.D)))
+    return tuple(np.stack([m[i] for m in mats]) for i in range(4))
+
+
+def close_law(Ad, Bd, Cd, Dd, Ak, Bk, Ck, Dk):
+    """Open loop broken at ``beta_cmd``: plant ``v -> y``, law ``y -> u``, ``L = -u / v``.
+
+    Parameters
+    ----------
+    Ad, Bd, Cd, Dd : ndarray
+        Discrete plants (:func:`discrete_plants`).
+    Ak, Bk, Ck, Dk : ndarray
+        Stacked digital law from the four measurements to ``u``.
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        Stacked SISO loop.
+    """
+    n, nxd, nk = Ad.shape[0], Ad.shape[1], Ak.shape[1]
+    A = np.zeros((n, nxd + nk, nxd + nk))
+    A[:, :nxd, :nxd] = Ad
+    A[:, nxd:, :nxd] = Bk @ Cd
+    A[:, nxd:, nxd:] = Ak
+    B = np.concatenate([Bd, Bk @ Dd], axis=1)
+    C = -np.concatenate([Dk @ Cd, Ck], axis=2)
+    D = -(Dk @ Dd)
+    return A, B, C, D
 
 
 def sampled_loops(
@@ -269,12 +349,6 @@ def sampled_loops(
     T = float(sample_time_s)
     if not (np.isfinite(T) and T > 0):
         raise InputError(f"sample_time_s={sample_time_s!r} must be finite and > 0")
-    names = list(plant.output_names)
-    missing = [m for m in MEASUREMENTS if m not in names]
-    if missing:
-        raise InputError(f"plant lacks measurement outputs {missing}")
-    im = [names.index(m) for m in MEASUREMENTS]
-    ib = list(plant.input_names).index("beta_cmd")
     t = np.asarray(plant.t_s, dtype=float)
     g = gain_matrix(gains, t)
     dig, *fwd = digital_filter(filter, T, prewarp_hz=prewarp_hz)
@@ -284,29 +358,9 @@ def sampled_loops(
             raise InputError(f"channel_filters: {m!r} is not one of {list(MEASUREMENTS)}")
         if h is not None:
             chan[m] = digital_filter(h, T, prewarp_hz=prewarp_hz)[1:]
-    Ak, Bk, Ck, Dk = _controller(g, chan, fwd)
-    n = t.size
-    # states nothing depends on (the drift z: an integrator the law does not see) are
-    # unobservable poles at s = 0 of every loop; they are left out
-    keep = np.flatnonzero(np.any(plant.A != 0, axis=(0, 1)) | np.any(plant.C[:, im] != 0,
-                                                                        axis=(0, 1)))
-    mats = []
-    for k in range(n):
-        Ak_ = plant.A[k][np.ix_(keep, keep)]
-        pk = control.ss(Ak_, plant.B[k][keep, ib:ib + 1], plant.C[k][np.ix_(im, keep)],
-                        plant.D[k][im, ib:ib + 1])
-        pd = zoh_discretise(pk, T, delay_s=delay_s)
-        mats.append(tuple(np.asarray(m, dtype=float) for m in (pd.A, pd.B, pd.C, pd.D)))
-    Ad, Bd, Cd, Dd = (np.stack([m[i] for m in mats]) for i in range(4))
-    nxd, nk = Ad.shape[1], Ak.shape[1]
-    # v -> P_d -> y -> K -> u; L = -u / v
-    A = np.zeros((n, nxd + nk, nxd + nk))
-    A[:, :nxd, :nxd] = Ad
-    A[:, nxd:, :nxd] = Bk @ Cd
-    A[:, nxd:, nxd:] = Ak
-    B = np.concatenate([Bd, Bk @ Dd], axis=1)
-    C = -np.concatenate([Dk @ Cd, Ck], axis=2)
-    D = -(Dk @ Dd)
+    Ak, Bk, Ck, Dk = controller(g, chan, fwd)
+    Ad, Bd, Cd, Dd = discrete_plants(plant, T, delay_s=delay_s)
+    A, B, C, D = close_law(Ad, Bd, Cd, Dd, Ak, Bk, Ck, Dk)
     mnames, mf, mz = plant_modes(plant)
     return SampledLoops(t_s=t, A=A, B=B, C=C, D=D, dt=T, delay_s=float(delay_s), gains=g,
                         mode_names=mnames, mode_freq_hz=mf, mode_damping=mz,

@@ -36,7 +36,7 @@ import scipy.optimize
 from lvctl.errors import InputError
 from lvctl.stability.freqresp import freqresp_batch
 
-__all__ = ["SignoffSearch", "search_filter"]
+__all__ = ["SignoffSearch", "search_filter", "response_slack", "worst_root"]
 
 
 @dataclass(frozen=True)
@@ -97,33 +97,9 @@ class _Scorer:
     def slack(self, filt):
         from lvctl.filters import bilinear, filter_response, realise
 
-        req = self.req
         H = filter_response(filt, self.f, dt_s=self.dt)
-        L = self.L0 * H[None, :]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            g = np.log(np.abs(L))
-            ph = np.degrees(np.angle(L))
-        g0, g1 = g[:, :-1], g[:, 1:]
-        gc = (g0 * g1 <= 0) & (g0 != g1)
-        t = np.where(gc, g0 / np.where(gc, g0 - g1, 1.0), 0.0)
-        p0, p1 = ph[:, :-1], ph[:, 1:]
-        dp = _wrap(p1 - p0)
-        pm = np.abs(_wrap(180.0 + p0 + t * dp))
-        s_pm = np.where(gc, pm / req.phase_margin_deg - 1.0, np.inf).min(axis=1)
-        im0, im1 = L[:, :-1].imag, L[:, 1:].imag
-        pc = (im0 * im1 <= 0) & ((L[:, :-1].real < 0) | (L[:, 1:].real < 0)) & (im0 != im1)
-        tp = np.where(pc, im0 / np.where(pc, im0 - im1, 1.0), 0.0)
-        gx = -(g0 + tp * (g1 - g0)) * 20.0 / np.log(10.0)
-        s_gm = np.where(pc, np.abs(gx) / req.gain_margin_db - 1.0, np.inf).min(axis=1)
         Hw = filter_response(filt, self.W.ravel(), dt_s=self.dt).reshape(self.W.shape)
-        Lw = self.Lw * Hw
-        k = np.argmax(np.abs(Lw), axis=2)
-        pk = np.take_along_axis(Lw, k[..., None], axis=2)[..., 0]
-        gdb = 20 * np.log10(np.abs(pk))
-        lo, hi = req.phase_window_deg
-        sg = (req.mode_gain_db - gdb) / abs(req.mode_gain_db)
-        sp = 1.0 - np.abs(_wrap(np.degrees(np.angle(pk)) - 0.5 * (lo + hi))) / (0.5 * (hi - lo))
-        s_modes = np.maximum(sg, sp).min(axis=1) if pk.shape[1] else np.full(L.shape[0], np.inf)
+        s_margins = response_slack(self.L0 * H[None, :], self.Lw * Hw, self.req)
         # exact stability of 1 + L F = 0 (D_L = 0): [[A - B Df C, B Cf], [-Bf C, Af]]
         fs = realise(bilinear(filt, self.dt))
         Af, Bf, Cf, Df = (np.asarray(m, dtype=float) for m in (fs.A, fs.B, fs.C, fs.D))
@@ -134,13 +110,79 @@ class _Scorer:
         M[:, :n, n:] = self.B @ Cf[None]
         M[:, n:, :n] = -(Bf[None] @ self.C)
         M[:, n:, n:] = Af
-        with np.errstate(divide="ignore"):
-            sr = np.log(np.linalg.eigvals(M).astype(complex)) / self.dt
-        drift = (np.abs(sr) <= self.drift_tol) & (np.abs(sr.imag) <= 1e-9 + 1e-9 * np.abs(sr))
-        worst = np.where(drift, -np.inf, sr.real).max(axis=1)  # rad/s, drift root accepted
+        worst = worst_root(M, self.dt, drift_tol=self.drift_tol)
         s_stab = np.where(worst < 0, np.inf, -1.0 - 10.0 * worst)
-        per = np.minimum.reduce([s_pm, s_gm, s_modes, s_stab])
-        return per, worst < 0
+        return np.minimum(s_margins, s_stab), worst < 0
+
+
+def worst_root(M, dt_s: float, *, drift_tol: float = 5e-3) -> np.ndarray:
+    """Largest real part (rad/s) of the closed-loop roots ``log(eig(M)) / dt``.
+
+    A real root with ``|s| <= drift_tol`` (the drift root of the drift-minimum law)
+    is accepted, as in the sign-off.
+
+    Parameters
+    ----------
+    M : ndarray, shape (n_loops, n, n)
+        Discrete closed-loop state matrices.
+    dt_s : float
+    drift_tol : float
+
+    Returns
+    -------
+    ndarray, shape (n_loops,)
+        Negative: stable.
+    """
+    with np.errstate(divide="ignore"):
+        sr = np.log(np.linalg.eigvals(M).astype(complex)) / dt_s
+    drift = (np.abs(sr) <= drift_tol) & (np.abs(sr.imag) <= 1e-9 + 1e-9 * np.abs(sr))
+    return np.where(drift, -np.inf, sr.real).max(axis=1)
+
+
+def response_slack(L, Lw, req) -> np.ndarray:
+    """Worst normalised slack of each loop from its frequency response.
+
+    Parameters
+    ----------
+    L : ndarray, shape (n_loops, n_freq)
+        Loop response on an increasing frequency grid.
+    Lw : ndarray, shape (n_loops, n_bending, n_window)
+        Response on a fine grid about each bending mode.
+    req : lvctl.filters.Requirements
+
+    Returns
+    -------
+    ndarray, shape (n_loops,)
+        ``min`` over every gain crossover (``|PM| / PM_req - 1``), every phase
+        crossover (``|GM| / GM_req - 1``) and each bending mode (best of its gain and
+        phase slacks at the peak); ``inf`` when there is nothing to check.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g = np.log(np.abs(L))
+        ph = np.degrees(np.angle(L))
+    g0, g1 = g[:, :-1], g[:, 1:]
+    gc = (g0 * g1 <= 0) & (g0 != g1)
+    t = np.where(gc, g0 / np.where(gc, g0 - g1, 1.0), 0.0)
+    p0, p1 = ph[:, :-1], ph[:, 1:]
+    dp = _wrap(p1 - p0)
+    pm = np.abs(_wrap(180.0 + p0 + t * dp))
+    s_pm = np.where(gc, pm / req.phase_margin_deg - 1.0, np.inf).min(axis=1)
+    im0, im1 = L[:, :-1].imag, L[:, 1:].imag
+    pc = (im0 * im1 <= 0) & ((L[:, :-1].real < 0) | (L[:, 1:].real < 0)) & (im0 != im1)
+    tp = np.where(pc, im0 / np.where(pc, im0 - im1, 1.0), 0.0)
+    gx = -(g0 + tp * (g1 - g0)) * 20.0 / np.log(10.0)
+    s_gm = np.where(pc, np.abs(gx) / req.gain_margin_db - 1.0, np.inf).min(axis=1)
+    if Lw.shape[1]:
+        k = np.argmax(np.abs(Lw), axis=2)
+        pk = np.take_along_axis(Lw, k[..., None], axis=2)[..., 0]
+        gdb = 20 * np.log10(np.abs(pk))
+        lo, hi = req.phase_window_deg
+        sg = (req.mode_gain_db - gdb) / abs(req.mode_gain_db)
+        sp = 1.0 - np.abs(_wrap(np.degrees(np.angle(pk)) - 0.5 * (lo + hi))) / (0.5 * (hi - lo))
+        s_modes = np.maximum(sg, sp).min(axis=1)
+    else:
+        s_modes = np.full(L.shape[0], np.inf)
+    return np.minimum.reduce([s_pm, s_gm, s_modes])
 
 
 def search_filter(loops, template, *, requirements=None, margin_target: float = 0.2,

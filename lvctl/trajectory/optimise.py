@@ -111,7 +111,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
     segs = vehicle_segments(vehicle, last_stage=tg.stage)
     m0 = vehicle.liftoff_mass_kg
     t_start = time.perf_counter()
-    kern = shooting_kernels(model, m0, compile=opts.compile_kernels)
+    kern = shooting_kernels(model, m0, compile=opts.compile)
     t_kern = time.perf_counter() - t_start
     roller = RollOut(model, m0, functions=(kern.R_c, kern.K_c))
     t_bo = segs[-1].t1_s

@@ -71,11 +71,13 @@ class AscentOptions:
         IPOPT iteration limit.
     verbose : bool
         Print IPOPT's log.
-    compile_kernels : bool
+    compile_kernels : bool or None
         Compile the per-interval derivative kernels to C with the system compiler and
         cache them (:mod:`lvctl.trajectory.kernels`; about seven times faster IPOPT
         iterations, a few seconds the first time for a new vehicle or wind). False, or
-        no compiler: CasADi's virtual machine (same results).
+        no compiler: CasADi's virtual machine (same results). ``None`` (default): True
+        unless the environment variable ``LVCTL_COMPILE_KERNELS`` is ``0`` (the test
+        suite sets it, so a fresh machine does not compile a library per test wind).
     """
 
     target_kind: str | None = None
@@ -107,7 +109,16 @@ class AscentOptions:
     tol: float = 1e-9
     max_iter: int = 300
     verbose: bool = False
-    compile_kernels: bool = True
+    compile_kernels: bool | None = None
+
+    @property
+    def compile(self) -> bool:
+        """Resolved :attr:`compile_kernels`."""
+        if self.compile_kernels is None:
+            import os
+
+            return os.environ.get("LVCTL_COMPILE_KERNELS", "1") != "0"
+        return bool(self.compile_kernels)
 
     def __post_init__(self):
         if self.zero_lift_end not in ("q_fraction", "time"):

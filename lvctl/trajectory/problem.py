@@ -102,7 +102,7 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     N = sum(ph.n for ph in phases)
     t_kern = time.perf_counter()
     kern = kernels if kernels is not None else shooting_kernels(model, m0_kg,
-                                                                compile=opts.compile_kernels)
+                                                                compile=opts.compile)
     t_kern = time.perf_counter() - t_kern
     z_start = ca.horzcat(*[Z[:, :-1] for Z in Zs])
     z_end = ca.horzcat(*[Z[:, 1:] for Z in Zs])

@@ -1,4 +1,4 @@
-"""Demo step: the drift-minimum gain schedule, exported to CSV."""
+"""Demo step: the gain schedule, exported to CSV."""
 
 from __future__ import annotations
 
@@ -10,8 +10,15 @@ __all__ = ["schedule"]
 
 
 def schedule(ctx: Context) -> StepResult:
-    """Design the drift-minimum schedule along the trajectory; write CSV and plot."""
+    """Design the gain schedule along the trajectory; write CSV and plot.
+
+    The targets are those the shipped bending filter was co-designed with (its
+    ``[schedule]`` table, ``lvctl codesign``); without one, drift-minimum at
+    omega_c 0.8 rad/s, zeta_c 0.5.
+    """
+    from lvctl import examples
     from lvctl.autopilot import design_schedule, rigid_coefficients
+    from lvctl.filters.io import read_filter
     from lvctl.plot.autopilot import plot_schedule
 
     v = ctx.products["vehicle"]
@@ -21,9 +28,19 @@ def schedule(ctx: Context) -> StepResult:
     n = 40 if ctx.fast else 150
     t = np.linspace(max(t_tab[0], 1.0), t_tab[-1], n)
     coeffs = rigid_coefficients(v, traj, t)
-    omega_c, zeta_c = 0.8, 0.5
-    sched = design_schedule(coeffs, omega_c=omega_c, zeta_c=zeta_c, law="drift-minimum",
-                            accelerometer_station_m=v.sensors.accelerometer_m)
+    tg = read_filter(examples.path("saturn_v_class").with_name("saturn_v_filter.toml")).schedule
+    if tg is not None:
+        law, omega_c, zeta_c = tg.law, tg.omega_rule(), tg.zeta_rule()
+        what = (f"{law} law, targets co-designed with the bending filter (its [schedule]: "
+                f"omega_c {min(tg.omega_c_rad_s):.2f}-{max(tg.omega_c_rad_s):.2f} rad/s, "
+                f"zeta_c {min(tg.zeta_c):.2f}-{max(tg.zeta_c):.2f})")
+    else:
+        law, omega_c, zeta_c = "drift-minimum", 0.8, 0.5
+        what = "drift-minimum law (Mori eq. 21), targets omega_c = 0.8 rad/s, zeta_c = 0.5"
+    station = None if law == "attitude" else v.sensors.accelerometer_m
+    fit = {} if tg is None else {"fit": None}  # co-designed targets: the slice designs
+    sched = design_schedule(coeffs, omega_c=omega_c, zeta_c=zeta_c, law=law,
+                            accelerometer_station_m=station, **fit)
     csv = ctx.path("autopilot", "gains.csv")
     sched.to_csv(csv)
     png = ctx.path("autopilot", "gains.png")
@@ -37,15 +54,15 @@ def schedule(ctx: Context) -> StepResult:
         rows.append(f"| {sched.t_s[i]:.1f} | {sched.a0[i]:.4f} | {sched.a1_s[i]:.4f} | "
                     f"{sched.g2_s2_per_m[i]:.5f} | {sched.omega_rad_s[i]:.4f} | "
                     f"{sched.zeta[i]:.4f} | {sched.drift_root_rad_s[i]:.2e} |")
-    lines = [f"Drift-minimum law (Mori eq. 21), targets omega_c = {omega_c} rad/s, "
-             f"zeta_c = {zeta_c}, at {n} slices, fitted with cvxpy "
-             f"(piecewise linear, bounded slope and curvature).", ""] + rows + [
+    how = ("the slice designs (unfitted, as co-designed)" if tg is not None else
+           "fitted with cvxpy (piecewise linear, bounded slope and curvature)")
+    lines = [f"{what[0].upper()}{what[1:]}, at {n} slices, {how}.", ""] + rows + [
         "", f"Fitted gains against the targets: omega within {100 * dev['omega_rel']:.2f} %, "
         f"zeta within {dev['zeta']:.4f}, largest drift root {dev['drift_root_max_rad_s']:.2e} 1/s."]
     return StepResult(
         name="Autopilot gain schedule", lines=tuple(lines),
         files=(ctx.rel(csv), ctx.rel(png)),
-        summary=(("gain schedule", f"drift-minimum, {n} slices -> autopilot/gains.csv"),
+        summary=(("gain schedule", f"{law}, {n} slices -> autopilot/gains.csv"),
                  ("a0 / a1 at max q", _at_max_q(sched, src)),
                  ("schedule omega error (max)", f"{100 * dev['omega_rel']:.2f} %")),
     )

@@ -14,6 +14,7 @@ __all__ = ["stability"]
 def stability(ctx: Context) -> StepResult:
     """Sign off the sampled-data loop at slices; the multirate guidance loop after max q."""
     from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS
+    from lvctl.stability.signoff_guidance import DriftGuidance
     from lvctl.stability.signoff_run import vehicle_signoff, write_report
 
     v = ctx.products["vehicle"]
@@ -23,11 +24,13 @@ def stability(ctx: Context) -> StepResult:
     t_tab = np.asarray((traj or v.nominal).t_s, dtype=float)
     n = 12 if ctx.fast else 30
     t = np.linspace(max(2.0, t_tab[0]), min(t_tab[-1], sched.t_s[-1]), n)
+    tg = ff.schedule
+    wg = tg.guidance_omega_rad_s if tg is not None and tg.guidance_omega_rad_s else 0.1
     so = vehicle_signoff(v, sched, t, filter=ff.forward_filter(),
                          channel_filters=ff.channel_filters(),
                          sample_time_s=ff.sample_time_s or 0.025,
                          dispersions=() if ctx.fast else DEFAULT_DISPERSIONS,
-                         trajectory=traj)
+                         trajectory=traj, guidance=DriftGuidance(omega_rad_s=wg))
     out = ctx.path("stability", "x").parent
     files = write_report(so, out)
     nom = so.nominal

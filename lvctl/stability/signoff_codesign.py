@@ -1,0 +1,498 @@
+"""Joint search of the gain-schedule targets and the bending filter (co-design).
+
+A bending filter alone cannot always meet the rigid-body and flexible-mode margins
+over a whole flight: near maximum dynamic pressure the aerodynamically unstable
+vehicle needs attitude stiffness (the low-frequency gain-reduction margin), early
+and late in flight the same stiffness costs phase margin, and the slosh circles
+inside the rigid band move with the rate gain. The schedule's design targets
+(closed-loop frequency ``omega_c(t)`` and damping ``zeta_c(t)`` of the rigid pair,
+piecewise linear between knots) are therefore searched together with the forward
+bending filter (a :class:`lvctl.filters.FilterTemplate`) and, optionally, the corner
+of the accelerometer low-pass, against the sign-off's own checks
+(:func:`lvctl.stability.signoff_optimise.response_slack` and exact closed-loop
+stability) on every slice of every dispersion.
+
+For speed the exact ZOH plants are discretised once and their responses from
+``beta_cmd`` to each measurement ``P_i(z)`` tabulated once; a candidate then costs
+the closed-form gain design (:func:`lvctl.autopilot.design_gains`) at the slices,
+``L = F_d sum_i g_i H_i P_i`` on the grid, and one eigenvalue problem per loop.
+
+References
+----------
+Mori (1999), section 5 and Fig. 6 (gain schedule from the rigid-pair targets);
+Jang et al. (Ares-I bending-filter optimisation over slices and dispersions).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from lvctl.errors import InputError
+from lvctl.stability.freqresp import freqresp_batch
+from lvctl.stability.signoff_loops import (
+    MEASUREMENTS,
+    close_law,
+    controller,
+    digital_filter,
+    discrete_plants,
+    plant_modes,
+)
+from lvctl.stability.signoff_optimise import response_slack, worst_root
+
+__all__ = ["CodesignSpace", "CodesignResult", "CodesignProblem", "codesign"]
+
+
+@dataclass(frozen=True)
+class CodesignSpace:
+    """What the co-design searches besides the filter template.
+
+    Attributes
+    ----------
+    knots_t_s : tuple of float
+        Times of the ``omega_c`` (and ``zeta_c``) table, increasing.
+    omega_bounds_rad_s : tuple of float
+        Bounds of ``omega_c`` at every knot.
+    zeta_bounds : tuple of float
+        Bounds of ``zeta_c``.
+    zeta_per_knot : bool
+        One ``zeta_c`` per knot (else one for the flight).
+    accel_corner_bounds_hz : tuple of float or None
+        Search the first-order accelerometer low-pass corner in these bounds (log);
+        ``None`` keeps the fixed channel filters.
+    rate_lowpass_bounds_hz : tuple of float or None
+        Search a second-order low-pass on the rate gyro (Ryan's rate-gyro filter)
+        with its frequency in these bounds (log) and damping in
+        ``rate_damping_bounds``; ``None``: none.
+    rate_damping_bounds : tuple of float
+    """
+
+    knots_t_s: tuple[float, ...]
+    omega_bounds_rad_s: tuple[float, float] = (0.4, 1.4)
+    zeta_bounds: tuple[float, float] = (0.35, 0.85)
+    zeta_per_knot: bool = False
+    accel_corner_bounds_hz: tuple[float, float] | None = (0.003, 0.05)
+    rate_lowpass_bounds_hz: tuple[float, float] | None = None
+    rate_damping_bounds: tuple[float, float] = (0.3, 1.0)
+
+    def __post_init__(self):
+        k = np.asarray(self.knots_t_s, dtype=float)
+        if k.ndim != 1 or k.size < 1 or np.any(np.diff(k) <= 0) or not np.all(np.isfinite(k)):
+            raise InputError(f"CodesignSpace: knots_t_s={self.knots_t_s!r} must be finite and "
+                             "increasing")
+        for name in ("omega_bounds_rad_s", "zeta_bounds", "accel_corner_bounds_hz",
+                     "rate_lowpass_bounds_hz", "rate_damping_bounds"):
+            b = getattr(self, name)
+            if b is not None and not (0 < b[0] < b[1] and np.isfinite(b[1])):
+                raise InputError(f"CodesignSpace: {name}={b!r} must be 0 < lo < hi")
+        if self.zeta_bounds[1] >= 1:
+            raise InputError(f"CodesignSpace: zeta_bounds={self.zeta_bounds!r} must be < 1")
+
+    @property
+    def n_schedule(self) -> int:
+        """Number of schedule coordinates (``omega_c`` knots, ``zeta_c``, corner)."""
+        n = len(self.knots_t_s)
+        return (n + (n if self.zeta_per_knot else 1)
+                + (self.accel_corner_bounds_hz is not None)
+                + 2 * (self.rate_lowpass_bounds_hz is not None))
+
+    def bounds(self) -> list[tuple[float, float]]:
+        """Search bounds of the schedule coordinates (the corner as log10)."""
+        n = len(self.knots_t_s)
+        b = [tuple(self.omega_bounds_rad_s)] * n
+        b += [tuple(self.zeta_bounds)] * (n if self.zeta_per_knot else 1)
+        if self.accel_corner_bounds_hz is not None:
+            b.append(tuple(np.log10(self.accel_corner_bounds_hz)))
+        if self.rate_lowpass_bounds_hz is not None:
+            b += [tuple(np.log10(self.rate_lowpass_bounds_hz)), tuple(self.rate_damping_bounds)]
+        return b
+
+    def decode(self, u) -> tuple[np.ndarray, np.ndarray, float | None]:
+        """``(omega_c at knots, zeta_c at knots, accelerometer corner or None)``."""
+        n = len(self.knots_t_s)
+        w = np.asarray(u[:n], dtype=float)
+        nz = n if self.zeta_per_knot else 1
+        z = np.broadcast_to(np.asarray(u[n:n + nz], dtype=float), (n,)).copy()
+        fc = float(10 ** u[n + nz]) if self.accel_corner_bounds_hz is not None else None
+        return w, z, fc
+
+    def rate_lowpass(self, u) -> tuple[float, float] | None:
+        """``(freq_hz, damping)`` of the rate-gyro low-pass, or None."""
+        if self.rate_lowpass_bounds_hz is None:
+            return None
+        i = self.n_schedule - 2
+        return float(10 ** u[i]), float(u[i + 1])
+
+
+@dataclass(frozen=True)
+class CodesignResult:
+    """Result of :func:`codesign`.
+
+    Attributes
+    ----------
+    knots_t_s, omega_c_rad_s, zeta_c : ndarray
+        The schedule target table (for ``lvctl schedule --t-table --omega-c --zeta-c``).
+    accel_corner_hz : float or None
+        Accelerometer low-pass corner (``None``: the fixed channel filters were used).
+    rate_lowpass : tuple of float or None
+        ``(freq_hz, damping)`` of the rate-gyro low-pass (``None``: not searched).
+    filter_params : dict
+        Template parameters of the forward filter.
+    filter : control.TransferFunction
+    worst_slack : float
+        Over every slice x dispersion on the design grid (>= 0: every check met).
+    slack_per_loop : ndarray
+    stable : ndarray of bool
+    n_evaluations : int
+    """
+
+    knots_t_s: np.ndarray
+    omega_c_rad_s: np.ndarray
+    zeta_c: np.ndarray
+    accel_corner_hz: float | None
+    rate_lowpass: tuple[float, float] | None
+    filter_params: dict
+    filter: object
+    worst_slack: float
+    slack_per_loop: np.ndarray
+    stable: np.ndarray
+    n_evaluations: int
+
+    def omega_rule(self):
+        """``omega_c(t)``: linear between the knots, constant outside."""
+        return lambda t: np.interp(t, self.knots_t_s, self.omega_c_rad_s)
+
+    def zeta_rule(self):
+        """``zeta_c(t)``: linear between the knots, constant outside."""
+        return lambda t: np.interp(t, self.knots_t_s, self.zeta_c)
+
+
+class _Tables:
+    """Per-measurement responses of every slice x dispersion, computed once."""
+
+    def __init__(self, plants: dict, dt: float, f: np.ndarray, n_win: int = 61):
+        ad, bd, cd, dd, wins, names = [], [], [], [], [], None
+        for lm in plants.values():
+            A, B, C, D = discrete_plants(lm, dt)
+            mn, mf, _ = plant_modes(lm)
+            names = mn if names is None else names
+            bend = np.array([m.startswith("bending") for m in mn])
+            for k in range(A.shape[0]):
+                ad.append(A[k]), bd.append(B[k]), cd.append(C[k]), dd.append(D[k])
+                wins.append(np.array([np.linspace(0.97, 1.03, n_win) * fm
+                                      for fm in mf[k][bend]]))
+        sizes = {a.shape[0] for a in ad}
+        if len(sizes) != 1:
+            raise InputError(f"codesign: plants of different orders {sorted(sizes)}")
+        self.Ad, self.Bd, self.Cd, self.Dd = (np.stack(x) for x in (ad, bd, cd, dd))
+        self.W = np.stack(wins)  # (S, nb, nw)
+        self.f, self.dt = f, dt
+        self.P = freqresp_batch(self.Ad, self.Bd, self.Cd, self.Dd, f, dt_s=dt)[..., 0]
+        S, nb, nw = self.W.shape
+        self.Pw = np.empty((S, nb * nw, 4), dtype=complex)
+        for k in range(S):
+            self.Pw[k] = freqresp_batch(self.Ad[k], self.Bd[k], self.Cd[k], self.Dd[k],
+                                        self.W[k].ravel(), dt_s=dt)[0, :, :, 0]
+
+
+def _response(filt, freq, dt):
+    from lvctl.filters import filter_response
+
+    freq = np.asarray(freq, dtype=float)
+    if filt is None:
+        return np.ones(freq.shape, dtype=complex)
+    return filter_response(filt, freq.ravel(), dt_s=dt).reshape(freq.shape)
+
+
+class CodesignProblem:
+    """The co-design objective on a fixed set of slices and dispersions.
+
+    Parameters are those of :func:`codesign` (without the search settings).
+    ``evaluate(u)`` scores a point ``u`` (schedule coordinates of ``space``, then
+    the template's coordinates).
+    """
+
+    def __init__(self, vehicle, t_s, *, template, space: CodesignSpace,
+                 law: str = "drift-minimum", accelerometer_station_m: float | None = None,
+                 dispersions: Sequence | None = None, channel_filters: dict | None = None,
+                 sample_time_s: float = 0.025, requirements=None, n_freq: int = 1200):
+        from lvctl.autopilot import rigid_coefficients
+        from lvctl.filters import Requirements
+        from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, dispersed_plants
+
+        if vehicle.nominal is None:
+            raise InputError(f"codesign: vehicle {vehicle.name!r} has no nominal trajectory")
+        self.t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        self.req = Requirements() if requirements is None else requirements
+        self.dispersions = DEFAULT_DISPERSIONS if dispersions is None else tuple(dispersions)
+        self.dt = float(sample_time_s)
+        if law in ("drift-minimum", "load-relief") and accelerometer_station_m is None:
+            accelerometer_station_m = vehicle.sensors.accelerometer_m
+        self.law, self.station = law, accelerometer_station_m
+        self.template, self.space = template, space
+        self.coeffs = rigid_coefficients(vehicle, vehicle.nominal, self.t)
+        self.f = np.geomspace(2e-3, 0.999 * 0.5 / self.dt, int(n_freq))
+        self.tab = _Tables(dispersed_plants(vehicle, self.t, dispersions=self.dispersions),
+                           self.dt, self.f)
+        self.fixed = dict(channel_filters or {})
+        for m in self.fixed:
+            if m not in MEASUREMENTS:
+                raise InputError(f"codesign: channel filter {m!r} is not one of "
+                                 f"{list(MEASUREMENTS)}")
+        self.knots = np.asarray(space.knots_t_s, dtype=float)
+
+    def bounds(self) -> list[tuple[float, float]]:
+        """Search bounds: schedule coordinates, then the template's."""
+        return self.space.bounds() + self.template.bounds()
+
+    def gains(self, u) -> np.ndarray:
+        """Gains ``(n_slices, 4)`` of the schedule coordinates in ``u``."""
+        from lvctl.autopilot import design_gains
+
+        w, z, _ = self.space.decode(u[:self.space.n_schedule])
+        g = design_gains(self.coeffs, omega_c=np.interp(self.t, self.knots, w),
+                         zeta_c=np.interp(self.t, self.knots, z), law=self.law,
+                         accelerometer_station_m=self.station)
+        return np.column_stack([g.a0, g.a1_s, g.g2_s2_per_m, g.b0])
+
+    def filters(self, u) -> tuple[object, dict, dict]:
+        """``(forward filter, channel filters, template parameters)`` of ``u``."""
+        from lvctl.filters import low_pass_1, low_pass_2
+
+        ns = self.space.n_schedule
+        _, _, fc = self.space.decode(u[:ns])
+        chan = dict(self.fixed)
+        if fc is not None:
+            chan["a_acc"] = low_pass_1(corner_hz=fc)
+        rl = self.space.rate_lowpass(u)
+        if rl is not None:
+            chan["q_gyro"] = low_pass_2(freq_hz=rl[0], damping=rl[1])
+        params = self.template.to_params(u[ns:])
+        return self.template.build(**params), chan, params
+
+    @property
+    def n_loops(self) -> int:
+        """Slices times dispersions."""
+        return int(self.tab.P.shape[0])
+
+    def evaluate(self, u, loops=None) -> tuple[np.ndarray, np.ndarray]:
+        """Per-loop worst slack and exact closed-loop stability at ``u``.
+
+        Loops are ordered dispersion-major (all slices of the first dispersion first);
+        ``loops`` (indices) evaluates a subset.
+
+        Raises
+        ------
+        lvctl.autopilot.design.InfeasibleDesignError
+            The schedule targets cannot be met at a slice.
+        """
+        tab, f, dt = self.tab, self.f, self.dt
+        ix = np.arange(self.n_loops) if loops is None else np.asarray(loops, dtype=int)
+        g = np.tile(self.gains(u), (len(self.dispersions), 1))[ix]  # nominal flies all
+        filt, chan, _ = self.filters(u)
+        W = tab.W[ix]
+        Wf = W.reshape(ix.size, -1)
+        H = np.stack([_response(chan.get(m), f, dt) for m in MEASUREMENTS], axis=-1)
+        Hw = np.stack([_response(chan.get(m), Wf, dt) for m in MEASUREMENTS], axis=-1)
+        L = _response(filt, f, dt)[None] * np.einsum("sfi,fi,si->sf", tab.P[ix], H, g)
+        Lw = (_response(filt, Wf, dt) * np.einsum("swi,swi,si->sw", tab.Pw[ix], Hw, g)
+              ).reshape(W.shape)
+        s_resp = response_slack(L, Lw, self.req)
+        dchan = {m: digital_filter(h, dt)[1:] for m, h in chan.items() if h is not None}
+        A, B, C, D = close_law(tab.Ad[ix], tab.Bd[ix], tab.Cd[ix], tab.Dd[ix],
+                               *controller(g, dchan, digital_filter(filt, dt)[1:]))
+        worst = worst_root(A - B @ C / (1.0 + D), dt)
+        s_stab = np.where(worst < 0, np.inf, -1.0 - 10.0 * worst)
+        return np.minimum(s_resp, s_stab), worst < 0
+
+    def lag_deg(self, u) -> float:
+        """Phase lag of the digital forward filter at 0.15 Hz (near the rigid crossover)."""
+        filt = self.filters(u)[0]
+        return float(-np.degrees(np.angle(_response(filt, np.array([0.15]), self.dt)[0])))
+
+    def result(self, u, n_evaluations: int = 0) -> CodesignResult:
+        """The :class:`CodesignResult` of ``u``."""
+        per, stable = self.evaluate(u)
+        w, z, fc = self.space.decode(u[:self.space.n_schedule])
+        filt, _, params = self.filters(u)
+        return CodesignResult(knots_t_s=self.knots, omega_c_rad_s=w, zeta_c=z,
+                              accel_corner_hz=fc, rate_lowpass=self.space.rate_lowpass(u),
+                              filter_params=params, filter=filt,
+                              worst_slack=float(per.min()), slack_per_loop=per, stable=stable,
+                              n_evaluations=int(n_evaluations))
+
+
+def codesign(
+    vehicle,
+    t_s,
+    *,
+    template,
+    space: CodesignSpace,
+    law: str = "drift-minimum",
+    accelerometer_station_m: float | None = None,
+    dispersions: Sequence | None = None,
+    channel_filters: dict | None = None,
+    sample_time_s: float = 0.025,
+    requirements=None,
+    margin_target: float = 0.2,
+    lag_weight: float = 0.02,
+    n_freq: int = 1200,
+    maxiter: int = 60,
+    popsize: int = 10,
+    seed: int = 0,
+    x0: Sequence[float] | None = None,
+    polish_evaluations: int = 0,
+    design_slices: int | None = None,
+    refine_rounds: int = 0,
+    add_per_round: int = 6,
+    progress: bool = False,
+) -> CodesignResult:
+    """Search the schedule targets and the forward filter against the sign-off checks.
+
+    Parameters
+    ----------
+    vehicle : lvctl.Vehicle
+        With a nominal trajectory.
+    t_s : array_like
+        Design slices.
+    template : lvctl.filters.FilterTemplate
+        Forward bending filter (e.g. :func:`~lvctl.stability.signoff_design.saturn_template`).
+    space : CodesignSpace
+    law : str
+        Control law of :func:`lvctl.autopilot.design_gains`.
+    accelerometer_station_m : float, optional
+        Default: the vehicle's accelerometer for the laws that use one.
+    dispersions : sequence of Dispersion, optional
+        Default :data:`~lvctl.stability.signoff_design.DEFAULT_DISPERSIONS`.
+    channel_filters : dict, optional
+        Fixed per-measurement filters (the accelerometer's is replaced when
+        ``space.accel_corner_bounds_hz`` is set).
+    sample_time_s : float
+    requirements : lvctl.filters.Requirements, optional
+    margin_target, lag_weight : float
+        Objective ``-min(worst slack, target) + lag_weight * lag(0.15 Hz) / 90``.
+    n_freq : int
+        Log grid, 2e-3 Hz to 0.999 Nyquist.
+    maxiter, popsize, seed : int
+        Differential evolution.
+    x0 : sequence of float, optional
+        A starting point (schedule coordinates then template coordinates) placed in
+        the initial population with a cloud around it.
+    polish_evaluations : int
+        Then a Nelder-Mead search from the best point with this many evaluations
+        (0: none).
+    design_slices : int, optional
+        Search on this many of the slices ``t_s`` (evenly picked), every dispersion;
+        default all.
+    refine_rounds, add_per_round : int
+        Outer approximation: after the search, evaluate every slice, add up to
+        ``add_per_round`` loops worse than the design grid's worst, polish again;
+        repeat up to ``refine_rounds`` times. The result is scored on every slice.
+    progress : bool
+        Print the best objective after each generation.
+
+    Returns
+    -------
+    CodesignResult
+
+    Raises
+    ------
+    InputError
+        Bad options; a vehicle without a nominal trajectory.
+
+    References
+    ----------
+    Mori (1999), section 5, Fig. 6; Jang et al. (Ares-I).
+    """
+    from lvctl.autopilot.design import InfeasibleDesignError
+
+    prob = CodesignProblem(vehicle, t_s, template=template, space=space, law=law,
+                           accelerometer_station_m=accelerometer_station_m,
+                           dispersions=dispersions, channel_filters=channel_filters,
+                           sample_time_s=sample_time_s, requirements=requirements,
+                           n_freq=n_freq)
+    n_t = prob.t.size
+    if design_slices is None or int(design_slices) >= n_t:
+        active = np.arange(prob.n_loops)
+    else:
+        k = np.unique(np.round(np.linspace(0, n_t - 1, int(design_slices))).astype(int))
+        active = np.concatenate([k + j * n_t for j in range(len(prob.dispersions))])
+    n_eval = 0
+
+    def objective(u):
+        nonlocal n_eval
+        n_eval += 1
+        try:
+            per, _ = prob.evaluate(u, active)
+        except (InfeasibleDesignError, np.linalg.LinAlgError):
+            return 10.0
+        return -min(float(per.min()), margin_target) + lag_weight * max(prob.lag_deg(u),
+                                                                        0.0) / 90.0
+
+    bounds = prob.bounds()
+    lo, hi = np.array(bounds).T
+    init = "sobol"
+    if x0 is not None:
+        x0 = np.clip(np.asarray(x0, dtype=float), lo, hi)
+        rng = np.random.default_rng(seed)
+        pop = lo + (hi - lo) * rng.random((max(5, int(popsize) * len(bounds)), len(bounds)))
+        k = len(pop) // 3
+        pop[1:k] = np.clip(x0 + 0.05 * (hi - lo) * rng.standard_normal((k - 1, len(bounds))),
+                           lo, hi)
+        pop[0] = x0
+        init = pop
+    gen = 0
+
+    def callback(xk, convergence=0.0):
+        nonlocal gen
+        gen += 1
+        if progress:
+            print(f"  codesign generation {gen}: {n_eval} evaluations, best objective "
+                  f"{objective(xk):+.4f} on {active.size} loops", flush=True)
+
+    res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(maxiter),
+                                                popsize=int(popsize), seed=seed, tol=1e-8,
+                                                polish=False, init=init, callback=callback)
+    x, fx = res.x, res.fun
+    for rnd in range(int(refine_rounds) + 1):
+        if polish_evaluations:
+            # the objective is a max-min (non-smooth): a derivative-free local search
+            loc = scipy.optimize.minimize(objective, x, method="Nelder-Mead", bounds=bounds,
+                                          options={"maxfev": int(polish_evaluations),
+                                                   "xatol": 1e-6, "fatol": 1e-7,
+                                                   "initial_simplex": _simplex(x, lo, hi)})
+            if progress:
+                print(f"  codesign polish: objective {fx:+.4f} -> {min(loc.fun, fx):+.4f} on "
+                      f"{active.size} loops", flush=True)
+            if loc.fun <= fx:
+                x, fx = loc.x, loc.fun
+        if rnd == int(refine_rounds) or active.size == prob.n_loops:
+            break
+        # outer approximation: add the loops of the full grid that are worse than the
+        # design grid's worst (or fail) and search again
+        per, _ = prob.evaluate(x)
+        worst_active = per[active].min()
+        bad = np.setdiff1d(np.flatnonzero(per < min(worst_active, margin_target)), active)
+        if bad.size == 0:
+            break
+        add = bad[np.argsort(per[bad])][:max(1, int(add_per_round))]
+        active = np.union1d(active, add)
+        fx = objective(x)
+        if progress:
+            print(f"  codesign round {rnd + 1}: added {add.size} loops (worst {per.min():+.3f} "
+                  f"on the full grid), {active.size} active", flush=True)
+    return prob.result(x, n_evaluations=n_eval)
+
+
+def _simplex(x, lo, hi, frac: float = 0.03):
+    """Nelder-Mead start: ``x`` and one step of ``frac`` of the range per coordinate."""
+    pts = [np.asarray(x, dtype=float)]
+    for i in range(len(x)):
+        y = pts[0].copy()
+        step = frac * (hi[i] - lo[i])
+        y[i] = y[i] + step if y[i] + step <= hi[i] else y[i] - step
+        pts.append(y)
+    return np.array(pts)

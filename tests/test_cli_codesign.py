@@ -1,0 +1,70 @@
+"""``lvctl codesign`` and ``lvctl schedule --targets`` end to end."""
+
+import numpy as np
+import pytest
+
+from lvctl import examples
+from lvctl.autopilot import GainSchedule, design_schedule, rigid_coefficients
+from lvctl.cli.main import main as cli
+from lvctl.errors import InputError
+from lvctl.filters.io import FilterFile, ScheduleTargets, read_filter, write_filter
+
+
+def test_codesign_writes_a_filter_with_its_schedule_and_the_schedule(tmp_path, capsys):
+    out, gains = tmp_path / "f.toml", tmp_path / "g.csv"
+    rc = cli(["codesign", "saturn_v_class", "--out", str(out), "--schedule-out", str(gains),
+              "--slices", "3", "--design-slices", "2", "--rounds", "1", "--no-dispersions",
+              "--knots", "1", "150", "--maxiter", "1",
+              "--popsize", "1", "--polish", "5", "--schedule-slices", "12", "--quiet"])
+    assert rc in (0, 1), capsys.readouterr().err
+    ff = read_filter(out)
+    assert ff.schedule is not None and ff.schedule.law == "attitude"
+    assert ff.schedule.t_s == (1.0, 150.0)
+    s = GainSchedule.from_csv(gains)
+    v = examples.load("saturn_v_class")
+    t = np.linspace(1.0, v.nominal.t_s[-1], 12)
+    ref = design_schedule(rigid_coefficients(v, None, t), omega_c=ff.schedule.omega_rule(),
+                          zeta_c=ff.schedule.zeta_rule(), law="attitude", fit=None)
+    assert s.same_as(ref), "the schedule written is the one the filter file's targets give"
+    text = capsys.readouterr().out
+    assert "worst slack" in text and ("meets" in text or "does NOT meet" in text)
+    # lvctl schedule --targets reproduces it
+    g2 = tmp_path / "g2.csv"
+    assert cli(["schedule", "saturn_v_class", "--targets", str(out), "--slices", "12",
+                "--t-start", "1", "--out", str(g2)]) == 0
+    assert GainSchedule.from_csv(g2).same_as(ref), "--targets keeps the slice designs"
+    # a second search seeded from the first file (--start) keeps its point or improves it
+    out2 = tmp_path / "f2.toml"
+    rc = cli(["codesign", "saturn_v_class", "--out", str(out2), "--schedule-out",
+              str(tmp_path / "g3.csv"), "--start", str(out), "--slices", "3",
+              "--design-slices", "3", "--rounds", "0", "--no-dispersions", "--knots", "1", "150",
+              "--maxiter", "1", "--popsize", "1", "--polish", "5", "--quiet"])
+    assert rc in (0, 1)
+    ws1, ws2 = (read_filter(x).design["worst_slack"] for x in (out, out2))
+    # elitist search from the same point on the same grid; the objective caps the slack at
+    # 0.2 and trades at most 0.02 * 180/90 = 0.04 of it for less filter lag
+    assert ws2 >= min(ws1, 0.2) - 0.04 - 1e-9, (ws1, ws2)
+
+
+def test_schedule_targets_round_trip_and_errors(tmp_path, capsys):
+    tg = ScheduleTargets(law="drift-minimum", t_s=(1.0, 70.0, 150.0),
+                         omega_c_rad_s=(0.6, 0.9, 0.6), zeta_c=(0.5, 0.6, 0.5))
+    p = write_filter(tmp_path / "f.toml", FilterFile(name="x", schedule=tg))
+    back = read_filter(p).schedule
+    assert back.to_dict() == tg.to_dict()
+    assert back.omega_rule()(35.5) == pytest.approx(0.75, abs=1e-12), "linear between knots"
+    with pytest.raises(InputError, match="zeta_c"):
+        ScheduleTargets(law="attitude", t_s=(1.0,), omega_c_rad_s=(0.5,), zeta_c=(1.2,))
+    with pytest.raises(InputError, match="t_s"):
+        ScheduleTargets(law="attitude", t_s=(5.0, 1.0), omega_c_rad_s=(0.5, 0.5),
+                        zeta_c=(0.5, 0.5))
+    bad = tmp_path / "bad.toml"
+    bad.write_text('format = "lvctl-filter"\nversion = 1\n[schedule]\nlaw = "attitude"\n'
+                   't_s = [1.0, 2.0]\nomega_c_rad_s = [0.5]\nzeta_c = [0.5, 0.5]\n')
+    with pytest.raises(InputError, match=r"bad\.toml: schedule\.omega_c_rad_s"):
+        read_filter(bad)
+    nofile = write_filter(tmp_path / "n.toml", FilterFile(name="n"))
+    assert cli(["schedule", "saturn_v_class", "--targets", str(nofile), "--out",
+                str(tmp_path / "o.csv")]) == 2, "a filter file without [schedule] is bad input"
+    assert not (tmp_path / "o.csv").exists(), "nothing written"
+    assert "needs a [schedule] table" in capsys.readouterr().err
