@@ -73,17 +73,20 @@ NOTEBOOKS = {
     ],
     "04_stability": [
         ("md", "# Stability\n\nMargins of the sampled-data loop of saturn_v_class with the "
-               "drift-minimum schedule and the shipped bending filter at a few slices, "
-               "and a Nyquist plot coloured by flight time."),
+               "shipped bending filter and the schedule it was co-designed with (its "
+               "`[schedule]` targets) at a few slices, a Nyquist plot coloured by flight "
+               "time, and a (tiny) co-design search."),
         ("code", "import numpy as np\nfrom lvctl import examples\n"
                  "from lvctl.autopilot import rigid_coefficients, design_schedule\n"
                  "from lvctl.filters.io import read_filter\n"
                  "from lvctl.stability.signoff_run import vehicle_signoff\n"
                  "v = examples.load('saturn_v_class')\n"
                  "t = np.linspace(2, 150, 40)\n"
-                 "sched = design_schedule(rigid_coefficients(v, None, t), omega_c=0.8, zeta_c=0.5,\n"
-                 "                        law='drift-minimum', accelerometer_station_m=v.sensors.accelerometer_m)\n"
                  "ff = read_filter(examples.path('saturn_v_class').with_name('saturn_v_filter.toml'))\n"
+                 "tg = ff.schedule\n"
+                 "sched = design_schedule(rigid_coefficients(v, None, t), omega_c=tg.omega_rule(),\n"
+                 "                        zeta_c=tg.zeta_rule(), law=tg.law, fit=None,\n"
+                 "                        accelerometer_station_m=v.sensors.accelerometer_m)\n"
                  "so = vehicle_signoff(v, sched, np.linspace(20, 140, 6), filter=ff.forward_filter(),\n"
                  "                     channel_filters=ff.channel_filters(), sample_time_s=0.025)\n"
                  "tab = so.nominal.table()\n"
@@ -94,6 +97,15 @@ NOTEBOOKS = {
                  "loops = so.nominal.loops\n"
                  "fig = nyquist_figure([loops.statespace(k) for k in range(len(loops))],\n"
                  "                     t_s=loops.t_s)"),
+        ("code", "# co-design: schedule targets and forward filter searched together (a few\n"
+                 "# evaluations here; lvctl codesign runs the real search)\n"
+                 "from lvctl.stability.signoff_codesign import CodesignSpace, codesign\n"
+                 "from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, saturn_template\n"
+                 "space = CodesignSpace(knots_t_s=(1.0, 75.0, 150.0))\n"
+                 "r = codesign(v, [30.0, 75.0, 120.0], template=saturn_template(second_lead=True),\n"
+                 "             space=space, dispersions=DEFAULT_DISPERSIONS[:1], maxiter=2, popsize=2)\n"
+                 "print('omega_c', r.omega_c_rad_s.round(3), 'zeta_c', r.zeta_c.round(3),\n"
+                 "      'worst slack', round(r.worst_slack, 3), 'stable', r.stable.all())"),
     ],
     "05_loads": [
         ("md", "# Wind loads\n\nFly saturn_v_class with Sleeper's autopilot through a seeded "

@@ -157,12 +157,9 @@ def _gain_matrix(gains, t_s: np.ndarray) -> np.ndarray:
 
 
 def _plant_parts(plant):
-    names = list(plant.output_names)
-    missing = [m for m in _MEAS if m not in names]
-    if missing:
-        raise InputError(f"plant lacks measurement outputs {missing}")
-    im = [names.index(m) for m in _MEAS]
-    ib = list(plant.input_names).index("beta_cmd")
+    from lvctl.stability.signoff_loops import measurement_indices
+
+    im, ib = measurement_indices(plant)
     if np.abs(plant.D[:, im, ib]).max() > 0:
         raise InputError("plant measurements must not depend directly on beta_cmd")
     return im, ib

@@ -33,7 +33,8 @@ from lvctl.errors import InputError
 from lvctl.stability.sampled import zoh_discretise
 
 __all__ = ["MEASUREMENTS", "SampledLoops", "gain_matrix", "plant_modes", "digital_filter",
-           "discrete_plants", "close_law", "controller", "sampled_loops"]
+           "measurement_indices", "discrete_plants", "close_law", "controller",
+           "sampled_loops"]
 
 #: Measurements of the control law, in the order of the gains ``a0, a1, g2, b0``.
 MEASUREMENTS = ("theta_gyro", "q_gyro", "a_acc", "alpha")
@@ -243,6 +244,30 @@ def controller(g: np.ndarray, channels: dict, fwd) -> tuple[np.ndarray, ...]:
     return Ak, Bk, Ck, Dk
 
 
+def measurement_indices(plant) -> tuple[list[int], int]:
+    """Output indices of :data:`MEASUREMENTS` and the input index of ``beta_cmd``.
+
+    Parameters
+    ----------
+    plant : lvctl.models.LinearModels
+
+    Returns
+    -------
+    im : list of int
+    ib : int
+
+    Raises
+    ------
+    InputError
+        A measurement output is missing.
+    """
+    names = list(plant.output_names)
+    missing = [m for m in MEASUREMENTS if m not in names]
+    if missing:
+        raise InputError(f"plant lacks measurement outputs {missing}")
+    return [names.index(m) for m in MEASUREMENTS], list(plant.input_names).index("beta_cmd")
+
+
 def discrete_plants(plant, sample_time_s: float, *, delay_s: float = 0.0):
     """Exact ZOH plants from ``beta_cmd`` to :data:`MEASUREMENTS` at every slice.
 
@@ -265,12 +290,7 @@ def discrete_plants(plant, sample_time_s: float, *, delay_s: float = 0.0):
     ----------
     Franklin, Powell & Workman (1998), 4.3.
     """
-    names = list(plant.output_names)
-    missing = [m for m in MEASUREMENTS if m not in names]
-    if missing:
-        raise InputError(f"plant lacks measurement outputs {missing}")
-    im = [names.index(m) for m in MEASUREMENTS]
-    ib = list(plant.input_names).index("beta_cmd")
+    im, ib = measurement_indices(plant)
     keep = np.flatnonzero(np.any(plant.A != 0, axis=(0, 1)) | np.any(plant.C[:, im] != 0,
                                                                         axis=(0, 1)))
     mats = []

@@ -46,8 +46,7 @@ def _seg_containing(segs, t):
 def _node_series(model, phases, Z, R, times):
     ts, xs, ths, rates, props, modes = [], [], [], [], [], []
     for ph, z, r in zip(phases, Z, R, strict=True):
-        t0 = times[ph.t0] if isinstance(ph.t0, str) else ph.t0
-        t1 = times[ph.t1] if isinstance(ph.t1, str) else ph.t1
+        t0, t1 = ph.span(times)
         t = t0 + (t1 - t0) * np.arange(ph.n + 1) / ph.n
         ts.append(t)
         xs.append(z[0:5])

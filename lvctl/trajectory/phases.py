@@ -47,6 +47,12 @@ class Phase:
     n: int
     drop_kg: float
 
+    def span(self, times: dict) -> tuple[float, float]:
+        """``(t0, t1)`` with decision times looked up in ``times``."""
+        t0 = times[self.t0] if isinstance(self.t0, str) else self.t0
+        t1 = times[self.t1] if isinstance(self.t1, str) else self.t1
+        return float(t0), float(t1)
+
     def par(self) -> np.ndarray:
         """Shooting-step parameters ``[thr0, thr_rate, seg_t0, T_vac, T_sl, mdot, lock]``."""
         s = self.seg
@@ -177,8 +183,7 @@ def _roll_out(model, phases, times: dict, m0_kg: float, *, kick_rate_rad_s: floa
     zs, rs = [], []
     prev_mode = None
     for ph in phases:
-        t0 = times[ph.t0] if isinstance(ph.t0, str) else ph.t0
-        t1 = times[ph.t1] if isinstance(ph.t1, str) else ph.t1
+        t0, t1 = ph.span(times)
         dt = max(t1 - t0, 0.0) / ph.n
         par = ph.par()
         Z = np.zeros((6, ph.n + 1))

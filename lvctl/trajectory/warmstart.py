@@ -98,8 +98,7 @@ class RollOut:
         cols, bounds = [], []
         prev_mode = None
         for ph in phases:
-            t0 = times[ph.t0] if isinstance(ph.t0, str) else ph.t0
-            t1 = times[ph.t1] if isinstance(ph.t1, str) else ph.t1
+            t0, t1 = ph.span(times)
             dt = max(t1 - t0, 0.0) / ph.n
             hold = ph.mode == "free" and ph.seg.stage == hold_stage
             zl = ph.mode == "zero_lift" or (ph.mode == "free" and not hold)
