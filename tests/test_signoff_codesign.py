@@ -74,3 +74,25 @@ def test_bad_space_is_named():
         CodesignSpace(knots_t_s=(10.0, 5.0))
     with pytest.raises(InputError, match="zeta_bounds"):
         CodesignSpace(knots_t_s=(0.0,), zeta_bounds=(0.5, 1.2))
+
+
+def test_outer_approximation_scores_every_slice(vehicle):
+    # search on 2 of 4 slices, then add the worst of the rest: the result is scored on
+    # all 4 slices and equals the problem's own evaluation there
+    t = np.array([10.0, 60.0, 100.0, 140.0])
+    space = CodesignSpace(knots_t_s=(0.0, 160.0), accel_corner_bounds_hz=None)
+    chan = {"a_acc": low_pass_1(corner_hz=0.007)}
+    x0 = np.array([0.8, 0.8, 0.5] + _u(TPL, P))
+    disp = DEFAULT_DISPERSIONS[:1]
+    r = codesign(vehicle, t, template=TPL, space=space, dispersions=disp, channel_filters=chan,
+                 x0=x0, maxiter=1, popsize=1, polish_evaluations=10, design_slices=2,
+                 refine_rounds=2)
+    prob = CodesignProblem(vehicle, t, template=TPL, space=space, dispersions=disp,
+                           channel_filters=chan)
+    assert r.slack_per_loop.size == prob.n_loops == 4
+    u = np.array(list(r.omega_c_rad_s) + [r.zeta_c[0]] + _u(TPL, r.filter_params))
+    np.testing.assert_allclose(prob.evaluate(u)[0], r.slack_per_loop, rtol=1e-10, atol=1e-12,
+                               err_msg="result scored on the full grid")
+    sub, _ = prob.evaluate(u, loops=[1, 3])
+    np.testing.assert_allclose(sub, r.slack_per_loop[[1, 3]], rtol=1e-12, atol=1e-12,
+                               err_msg="a subset is the same loops")
