@@ -76,12 +76,10 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
     ff = read_filter(filter_path or FILTER)
     tg = ff.schedule
     law = tg.law if tg is not None else "drift-minimum"
-    sched = design_schedule(rigid_coefficients(v, v.nominal, np.linspace(1.0, 150.45, 150)),
-                            omega_c=tg.omega_rule() if tg is not None else 0.8,
-                            zeta_c=tg.zeta_rule() if tg is not None else 0.5, law=law,
-                            accelerometer_station_m=None if law == "attitude"
-                            else v.sensors.accelerometer_m,
-                            **({"fit": None} if tg is not None else {}))
+    t_sched = np.linspace(1.0, 150.45, 150)
+    sched = tg.design(v, t_sched) if tg is not None else design_schedule(
+        rigid_coefficients(v, v.nominal, t_sched), omega_c=0.8, zeta_c=0.5, law=law,
+        accelerometer_station_m=v.sensors.accelerometer_m)
     F, H = ff.forward_filter(), ff.channel_filters()
     T = ff.sample_time_s or 0.025
     so = vehicle_signoff(v, sched, t, filter=F, channel_filters=H, sample_time_s=T,

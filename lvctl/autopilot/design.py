@@ -30,6 +30,8 @@ References
 
 from __future__ import annotations
 
+import dataclasses
+
 from typing import Literal
 
 import numpy as np
@@ -304,19 +306,7 @@ def design_gains(
         omega_c_rad_s=w,
         zeta_c=z,
     )
-    roots = closed_loop_roots(coeffs, g)
-    g = Gains(
-        a0=a0,
-        a1_s=a1,
-        g2_s2_per_m=g2,
-        b0=bgain,
-        t_s=coeffs.t_s,
-        law=law,
-        accelerometer_station_m=accelerometer_station_m,
-        omega_c_rad_s=w,
-        zeta_c=z,
-        roots=roots,
-    )
+    g = dataclasses.replace(g, roots=closed_loop_roots(coeffs, g))
     bad = (np.abs(g.omega_rad_s - w) > check_tol * w) | (np.abs(g.zeta - z) > check_tol)
     if np.any(bad):
         i = int(np.nonzero(bad)[0][0])

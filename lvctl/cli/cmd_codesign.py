@@ -113,7 +113,6 @@ def run(args: argparse.Namespace) -> int:
     """Co-design; return 0 if the design meets the requirements on the grid, else 1."""
     import numpy as np
 
-    from lvctl.autopilot import design_schedule, rigid_coefficients
     from lvctl.errors import InputError
     from lvctl.filters.io import FilterFile, FilterSection, ScheduleTargets, write_filter
     from lvctl.stability.signoff_codesign import CodesignSpace, codesign
@@ -165,10 +164,7 @@ def run(args: argparse.Namespace) -> int:
                             "template": tpl.name,
                             "template_params": {k: float(v) for k, v in r.filter_params.items()}})
     ts = np.linspace(t0, t1, args.schedule_slices)
-    station = None if args.law == "attitude" else vehicle.sensors.accelerometer_m
-    sched = design_schedule(rigid_coefficients(vehicle, traj, ts), omega_c=targets.omega_rule(),
-                            zeta_c=targets.zeta_rule(), law=args.law,
-                            accelerometer_station_m=station, fit=None)
+    sched = targets.design(vehicle, ts, trajectory=traj)
     out = write_filter(args.out, ff)
     sched.to_csv(args.schedule_out)
     print(f"{vehicle.name}: {r.stable.size} loops ({args.slices} slices {t0:g}-{t1:g} s x "

@@ -76,11 +76,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"need --slices >= 2 and --t-end > --t-start (got {args.slices}, "
                          f"{t0}, {t1})")
     t = np.linspace(t0, t1, args.slices)
-    coeffs = rigid_coefficients(vehicle, traj, t)
-    station = (args.accelerometer_station_m if args.accelerometer_station_m is not None
-               else vehicle.sensors.accelerometer_m)
-    if args.law == "attitude":
-        station = None  # no accelerometer in the law
+    law = args.law
     if args.targets:
         from lvctl.filters.io import read_filter
 
@@ -88,24 +84,27 @@ def run(args: argparse.Namespace) -> int:
         if tg is None:
             raise InputError(f"{args.targets}: --targets needs a [schedule] table (lvctl "
                              "codesign writes one)")
-        args.law = tg.law
-        args.no_fit = True
-        omega_c, zeta_c = tg.omega_rule(), tg.zeta_rule()
-        if tg.law == "attitude":
-            station = None
+        law = tg.law
+        sched = tg.design(vehicle, t, trajectory=traj,
+                          accelerometer_station_m=args.accelerometer_station_m)
     else:
-        omega_c = _target(args.omega_c, args.t_table, "omega-c")
-        zeta_c = _target(args.zeta_c, args.t_table, "zeta-c")
-    kwargs = {"accelerometer_station_m": station, "blend": args.blend, "b0": args.b0}
-    if args.no_fit:
-        kwargs["fit"] = None
-    sched = design_schedule(coeffs, omega_c=omega_c, zeta_c=zeta_c, law=args.law, **kwargs)
+        station = (args.accelerometer_station_m if args.accelerometer_station_m is not None
+                   else vehicle.sensors.accelerometer_m)
+        if law == "attitude":
+            station = None  # no accelerometer in the law
+        kwargs = {"accelerometer_station_m": station, "blend": args.blend, "b0": args.b0}
+        if args.no_fit:
+            kwargs["fit"] = None
+        sched = design_schedule(rigid_coefficients(vehicle, traj, t),
+                                omega_c=_target(args.omega_c, args.t_table, "omega-c"),
+                                zeta_c=_target(args.zeta_c, args.t_table, "zeta-c"), law=law,
+                                **kwargs)
     out = Path(args.out)
     sched.to_csv(out)
     png = Path(args.plot) if args.plot else out.with_suffix(".png")
     plot_schedule(sched, png)
     dev = sched.deviations()
-    print(f"{vehicle.name}: {args.law} schedule at {t.size} slices, {t0:g}-{t1:g} s")
+    print(f"{vehicle.name}: {law} schedule at {t.size} slices, {t0:g}-{t1:g} s")
     print(f"  fitted gains against targets: omega {100 * dev['omega_rel']:.2f} % max, "
           f"zeta {dev['zeta']:.4f} max, largest drift root {dev['drift_root_max_rad_s']:.2e} 1/s")
     print(f"  wrote {out} and {png}")

@@ -185,6 +185,36 @@ class ScheduleTargets:
 
         return target_table(self.t_s, self.zeta_c, name=f"{self.where}.zeta_c")
 
+    def design(self, vehicle, t_s, *, trajectory=None,
+               accelerometer_station_m: float | None = None):
+        """The gain schedule these targets give on ``vehicle`` at slices ``t_s``.
+
+        The slice designs are kept unfitted: the targets were searched for them
+        (a smoothing fit would move the achieved ``omega_c``).
+
+        Parameters
+        ----------
+        vehicle : lvctl.Vehicle
+        t_s : array_like
+            Slice times.
+        trajectory : optional
+            As for :func:`lvctl.autopilot.rigid_coefficients` (default: nominal).
+        accelerometer_station_m : float, optional
+            Default: the vehicle's (unused by the attitude law).
+
+        Returns
+        -------
+        lvctl.autopilot.GainSchedule
+        """
+        from lvctl.autopilot import design_schedule, rigid_coefficients
+
+        station = None if self.law == "attitude" else (
+            vehicle.sensors.accelerometer_m if accelerometer_station_m is None
+            else accelerometer_station_m)
+        return design_schedule(rigid_coefficients(vehicle, trajectory, t_s),
+                               omega_c=self.omega_rule(), zeta_c=self.zeta_rule(),
+                               law=self.law, accelerometer_station_m=station, fit=None)
+
     def to_dict(self) -> dict:
         """The TOML table."""
         d = {"law": self.law, "t_s": [float(x) for x in self.t_s],

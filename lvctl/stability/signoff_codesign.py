@@ -135,6 +135,12 @@ class CodesignProblem:
 
     def filters(self, u) -> tuple[object, dict, dict]:
         """``(forward filter, channel filters, template parameters)`` of ``u``."""
+        key = np.asarray(u, dtype=float).tobytes()
+        if getattr(self, "_last", (None,))[0] != key:
+            self._last = (key, self._build_filters(u))
+        return self._last[1]
+
+    def _build_filters(self, u):
         from lvctl.filters import low_pass_1, low_pass_2
 
         ns = self.space.n_schedule

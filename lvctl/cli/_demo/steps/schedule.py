@@ -27,20 +27,18 @@ def schedule(ctx: Context) -> StepResult:
     t_tab = np.asarray(src.t_s, dtype=float)
     n = 40 if ctx.fast else 150
     t = np.linspace(max(t_tab[0], 1.0), t_tab[-1], n)
-    coeffs = rigid_coefficients(v, traj, t)
     tg = read_filter(examples.path("saturn_v_class").with_name("saturn_v_filter.toml")).schedule
     if tg is not None:
-        law, omega_c, zeta_c = tg.law, tg.omega_rule(), tg.zeta_rule()
+        law = tg.law
+        sched = tg.design(v, t, trajectory=traj)
         what = (f"{law} law, targets co-designed with the bending filter (its [schedule]: "
                 f"omega_c {min(tg.omega_c_rad_s):.2f}-{max(tg.omega_c_rad_s):.2f} rad/s, "
                 f"zeta_c {min(tg.zeta_c):.2f}-{max(tg.zeta_c):.2f})")
     else:
-        law, omega_c, zeta_c = "drift-minimum", 0.8, 0.5
+        law = "drift-minimum"
+        sched = design_schedule(rigid_coefficients(v, traj, t), omega_c=0.8, zeta_c=0.5, law=law,
+                                accelerometer_station_m=v.sensors.accelerometer_m)
         what = "drift-minimum law (Mori eq. 21), targets omega_c = 0.8 rad/s, zeta_c = 0.5"
-    station = None if law == "attitude" else v.sensors.accelerometer_m
-    fit = {} if tg is None else {"fit": None}  # co-designed targets: the slice designs
-    sched = design_schedule(coeffs, omega_c=omega_c, zeta_c=zeta_c, law=law,
-                            accelerometer_station_m=station, **fit)
     csv = ctx.path("autopilot", "gains.csv")
     sched.to_csv(csv)
     png = ctx.path("autopilot", "gains.png")
