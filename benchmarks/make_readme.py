@@ -30,6 +30,9 @@ BENCHMARKS = [
      "< 2 s, < 2 GB, >= 40x and >= 250x"),
     ("ascent.py", "bundled ascent problem, >= 100 intervals; dymos SSTO side by side",
      "dymos (optional dependency) on the same problem", "< 1 s, >= 20x, optimum 1e-4"),
+    ("first_run.py", "first solves from an empty kernel cache, each in a fresh process: cold "
+     "cache, new wind, new vehicle, cached", "the same solve in CasADi's virtual machine",
+     "cold < 60 s and < 1 GB, new wind < 3 s"),
 ]
 
 

@@ -39,7 +39,7 @@ POINTS = [  # (x, theta, prop): low-speed kick, max-q region, upper atmosphere
 
 def _fd_check(fun, w0, n_in, rel_step=1e-6, steps=None):
     """Central differences of fun(w) against its CasADi Jacobian, per-row scaled."""
-    w = ca.SX.sym("w", n_in)
+    w = ca.MX.sym("w", n_in)  # the model's tables read their inputs by MX indexing
     J = ca.Function("J", [w], [ca.jacobian(fun(w), w)])
     Ja = np.asarray(J(w0))
     Jn = np.zeros_like(Ja)

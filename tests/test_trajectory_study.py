@@ -26,8 +26,18 @@ def test_h1_pitch_program_study(capsys):
     # "about 90 s" of zero-lift turn: within a factor band (our q-fraction rule is ours)
     assert 50.0 < r.zero_lift_duration_s["winter"] < 130.0
     assert 50.0 < r.kick_end_to_zero_lift_end_s["winter"] < 130.0
-    # ending the zero-lift turn at 20 % of the peak q instead of 10 % shortens it
-    assert r.zero_lift_duration_s["winter_q20"] < r.zero_lift_duration_s["winter"] - 5.0
+    # ending the zero-lift turn at 20 % of the peak q instead of 10 % ends it earlier, at
+    # the q fraction it was asked for (the rule, to the re-solve tolerance of 1e-3). The
+    # zero-lift *start* is a local choice of the optimiser (two local optima 0.95 kg apart
+    # start it at 24 s or at the end of the first segment, 36.95 s; see issue 20), so the
+    # duration is not compared.
+    for case, frac in (("winter", 0.1), ("winter_q20", 0.2)):
+        sol = getattr(r, case)
+        q = sol.nodes["q_Pa"]
+        t_end = sol.times["t_zero_lift_end_s"]
+        q_end = float(np.interp(t_end, sol.nodes["t_s"], q))
+        assert abs(q_end / q.max() - frac) < 1e-3 * 2, (case, q_end / q.max())
+    assert r.winter_q20.times["t_zero_lift_end_s"] < r.winter.times["t_zero_lift_end_s"] - 5.0
     # winter westerly over an eastward launch is a tailwind: lvctl's alpha_w < 0 and the
     # zero-lift attitude lies above the Earth-relative flight path (theta > gamma)
     assert abs(r.alpha_w_peak_deg["calm"]) < 1e-3

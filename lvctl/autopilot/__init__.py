@@ -6,23 +6,36 @@ closed-form gain design for attitude, drift-minimum, load-relief and
 angle-of-attack laws, and smooth gain schedules exported to CSV.
 """
 
-from lvctl.autopilot.closed_loop import (
-    EffectiveGains,
-    MoriPolynomials,
-    closed_loop_matrices,
-    closed_loop_roots,
-    effective_gains,
-    mori_polynomials,
-    rigid_closed_loop,
-)
-from lvctl.autopilot.coefficients import RigidCoefficients
-from lvctl.autopilot.design import LAWS, InfeasibleDesignError, design_gains, target_table
-from lvctl.autopilot.fit import FitOptions, fit_gains
-from lvctl.autopilot.from_vehicle import rigid_coefficients
-from lvctl.autopilot.law import ControlLaw, Gains
-from lvctl.autopilot.plant import close_loop, rigid_plant
-from lvctl.autopilot.responses import WindResponse, compare_laws, stationary_values, wind_response
-from lvctl.autopilot.schedule import GainSchedule, design_schedule
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "EffectiveGains": "closed_loop",
+    "MoriPolynomials": "closed_loop",
+    "closed_loop_matrices": "closed_loop",
+    "closed_loop_roots": "closed_loop",
+    "effective_gains": "closed_loop",
+    "mori_polynomials": "closed_loop",
+    "rigid_closed_loop": "closed_loop",
+    "RigidCoefficients": "coefficients",
+    "LAWS": "design",
+    "InfeasibleDesignError": "design",
+    "design_gains": "design",
+    "target_table": "design",
+    "FitOptions": "fit",
+    "fit_gains": "fit",
+    "rigid_coefficients": "from_vehicle",
+    "ControlLaw": "law",
+    "Gains": "law",
+    "close_loop": "plant",
+    "rigid_plant": "plant",
+    "WindResponse": "responses",
+    "compare_laws": "responses",
+    "stationary_values": "responses",
+    "wind_response": "responses",
+    "GainSchedule": "schedule",
+    "design_schedule": "schedule",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "RigidCoefficients",

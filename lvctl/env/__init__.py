@@ -7,13 +7,16 @@ Public API::
     atmosphere_function() -> casadi.Function                # h_m -> T_K, p_Pa, rho_kg_m3, a_m_s
 """
 
-from lvctl.env.atmosphere import (
-    SMOOTH_MAX_DEVIATION_PCT,
-    AtmosphereState,
-    atmosphere_casadi,
-    atmosphere_function,
-    us76,
-)
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "SMOOTH_MAX_DEVIATION_PCT": "atmosphere",
+    "AtmosphereState": "atmosphere",
+    "atmosphere_casadi": "atmosphere",
+    "atmosphere_function": "atmosphere",
+    "us76": "atmosphere",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "AtmosphereState",

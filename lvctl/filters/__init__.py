@@ -1,42 +1,44 @@
 """Bending filters: continuous prototypes, bilinear digital filters, design across flight."""
 
-from lvctl.filters.accuracy import DigitalAccuracy, digital_accuracy
-from lvctl.filters.digital import (
-    DifferenceEquation,
-    bilinear,
-    difference_equation,
-    realise,
-    run_difference_equation,
-    run_second_order_sections,
-    second_order_sections,
-)
-from lvctl.filters.loops import closed_loop_stable, filter_response, loop_at_actuator
-from lvctl.filters.named import SLEEPER_LAG_HZ, ryan_rate_gyro_filter, sleeper_lag_filter
-from lvctl.filters.optimise import (
-    FilterDesign,
-    FilterParam,
-    FilterTemplate,
-    FrozenLoop,
-    low_pass_notch_template,
-    optimise_filter,
-)
-from lvctl.filters.prototypes import (
-    biquad,
-    cascade,
-    lag_1,
-    lag_2,
-    lead_lag,
-    low_pass_1,
-    low_pass_2,
-    notch,
-)
-from lvctl.filters.requirements import (
-    LoopMargins,
-    MarginEvaluator,
-    ModeWindow,
-    Requirements,
-    evaluate_margins,
-)
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "DigitalAccuracy": "accuracy",
+    "digital_accuracy": "accuracy",
+    "DifferenceEquation": "digital",
+    "bilinear": "digital",
+    "difference_equation": "digital",
+    "realise": "digital",
+    "run_difference_equation": "digital",
+    "run_second_order_sections": "digital",
+    "second_order_sections": "digital",
+    "closed_loop_stable": "loops",
+    "filter_response": "loops",
+    "loop_at_actuator": "loops",
+    "SLEEPER_LAG_HZ": "named",
+    "ryan_rate_gyro_filter": "named",
+    "sleeper_lag_filter": "named",
+    "FilterDesign": "optimise",
+    "FilterParam": "optimise",
+    "FilterTemplate": "optimise",
+    "FrozenLoop": "optimise",
+    "low_pass_notch_template": "optimise",
+    "optimise_filter": "optimise",
+    "biquad": "prototypes",
+    "cascade": "prototypes",
+    "lag_1": "prototypes",
+    "lag_2": "prototypes",
+    "lead_lag": "prototypes",
+    "low_pass_1": "prototypes",
+    "low_pass_2": "prototypes",
+    "notch": "prototypes",
+    "LoopMargins": "requirements",
+    "MarginEvaluator": "requirements",
+    "ModeWindow": "requirements",
+    "Requirements": "requirements",
+    "evaluate_margins": "requirements",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "FilterDesign",

@@ -1,6 +1,14 @@
 """Input and output: atomic writes and CSV tables with units in the header."""
 
-from lvctl.io.atomic import atomic_write, atomic_write_dir
-from lvctl.io.table import Table, read_table, write_table
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "atomic_write": "atomic",
+    "atomic_write_dir": "atomic",
+    "Table": "table",
+    "read_table": "table",
+    "write_table": "table",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = ["atomic_write", "atomic_write_dir", "Table", "read_table", "write_table"]

@@ -25,37 +25,46 @@ Conventions: docs/develop.md (bending moment positive bending the nose toward ``
 axial loads tension positive, compression negative). See docs/loads.md.
 """
 
-from lvctl.loads.distributed import chunk_bounds, simulate_ensemble
-from lvctl.loads.equations import (
-    BendingPartials,
-    axial_force,
-    bending_moment,
-    bending_partials,
-    envelope,
-    equivalent_axial_load,
-    mass_above,
-    q_alpha,
-    unit_compressive_load,
-)
-from lvctl.loads.model import LoadModel, load_model, station_name, with_stations
-from lvctl.loads.simulate import LoadResult, concat_results, simulate_batch, simulate_reference
-from lvctl.loads.spectral import (
-    SpectralLoads,
-    alpha_w_psd,
-    frequency_response,
-    spectral_loads,
-    spectral_response,
-)
-from lvctl.loads.statistics import (
-    PercentileLoads,
-    StationEnvelope,
-    exceedance_curve,
-    exceedance_level,
-    percentile_loads,
-    rank_profiles,
-    station_envelope,
-)
-from lvctl.loads.vertical import VerticalRise, sleeper_autopilot, time_at_altitude, vertical_rise
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "chunk_bounds": "distributed",
+    "simulate_ensemble": "distributed",
+    "BendingPartials": "equations",
+    "axial_force": "equations",
+    "bending_moment": "equations",
+    "bending_partials": "equations",
+    "envelope": "equations",
+    "equivalent_axial_load": "equations",
+    "mass_above": "equations",
+    "q_alpha": "equations",
+    "unit_compressive_load": "equations",
+    "LoadModel": "model",
+    "load_model": "model",
+    "station_name": "model",
+    "with_stations": "model",
+    "LoadResult": "simulate",
+    "concat_results": "simulate",
+    "simulate_batch": "simulate",
+    "simulate_reference": "simulate",
+    "SpectralLoads": "spectral",
+    "alpha_w_psd": "spectral",
+    "frequency_response": "spectral",
+    "spectral_loads": "spectral",
+    "spectral_response": "spectral",
+    "PercentileLoads": "statistics",
+    "StationEnvelope": "statistics",
+    "exceedance_curve": "statistics",
+    "exceedance_level": "statistics",
+    "percentile_loads": "statistics",
+    "rank_profiles": "statistics",
+    "station_envelope": "statistics",
+    "VerticalRise": "vertical",
+    "sleeper_autopilot": "vertical",
+    "time_at_altitude": "vertical",
+    "vertical_rise": "vertical",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "BendingPartials", "bending_partials", "bending_moment", "mass_above", "axial_force",

@@ -10,19 +10,38 @@
 * :mod:`lvctl.models.ascent`: the point-mass ascent dynamics of the optimiser.
 """
 
-from lvctl.models.blend import null_mode_blend, with_rate_blend
-from lvctl.models.ascent import EARTH, AscentModel, Planet, ascent_model, wind_function
-from lvctl.models.flex import FlexModel, build_flex_model, pack_parameters
-from lvctl.models.flight import (
-    FlightConditions,
-    TrajectoryTable,
-    flight_conditions,
-    read_trajectory,
-)
-from lvctl.models.interp import evaluate_table, smooth_table, table_ppoly
-from lvctl.models.linearize import LinearModels, flex_model_for, linear_models, linearize
-from lvctl.models.simulate import SimulationResult, simulate_flex
-from lvctl.models.slices import SliceData, beam_running_mass, slice_data, structural_modes_at
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "null_mode_blend": "blend",
+    "with_rate_blend": "blend",
+    "EARTH": "ascent",
+    "AscentModel": "ascent",
+    "Planet": "ascent",
+    "ascent_model": "ascent",
+    "wind_function": "ascent",
+    "FlexModel": "flex",
+    "build_flex_model": "flex",
+    "pack_parameters": "flex",
+    "FlightConditions": "flight",
+    "TrajectoryTable": "flight",
+    "flight_conditions": "flight",
+    "read_trajectory": "flight",
+    "evaluate_table": "interp",
+    "smooth_table": "interp",
+    "table_ppoly": "interp",
+    "LinearModels": "linearize",
+    "flex_model_for": "linearize",
+    "linear_models": "linearize",
+    "linearize": "linearize",
+    "SimulationResult": "simulate",
+    "simulate_flex": "simulate",
+    "SliceData": "slices",
+    "beam_running_mass": "slices",
+    "slice_data": "slices",
+    "structural_modes_at": "slices",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "null_mode_blend",

@@ -35,14 +35,14 @@ equations over a rotating spherical Earth).
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from lvctl.env.atmosphere import atmosphere_function, us76
 from lvctl.errors import InputError
-from lvctl.models.interp import smooth_table
+from lvctl.models.tables import HermiteTable, hermite_eval, hermite_table
 
 __all__ = [
     "Planet",
@@ -50,6 +50,9 @@ __all__ = [
     "AscentModel",
     "ascent_model",
     "wind_function",
+    "wind_table",
+    "AscentFunctions",
+    "CONSTANT_NAMES",
     "atmosphere_bspline",
     "STATE_NAMES",
     "OUTPUT_NAMES",
@@ -95,6 +98,27 @@ class Planet:
 EARTH = Planet()
 
 
+def wind_table(altitude_m=None, wind_m_s=None, *, name: str = "wind") -> HermiteTable:
+    """The in-plane wind profile as a :class:`~lvctl.models.tables.HermiteTable`.
+
+    Parameters
+    ----------
+    altitude_m, wind_m_s : array_like, optional
+        Profile (altitude strictly increasing; wind positive uprange, a headwind).
+        Interpolated by a shape-preserving cubic (pchip), held constant outside.
+        None: calm (a two-row table of zeros).
+    name : str
+        Table name.
+
+    Returns
+    -------
+    HermiteTable
+    """
+    if altitude_m is None:
+        return hermite_table(name, [0.0, 1.0], [0.0, 0.0], method="pchip")
+    return hermite_table(name, altitude_m, wind_m_s, method="pchip")
+
+
 def wind_function(altitude_m=None, wind_m_s=None, *, name: str = "wind") -> ca.Function:
     """Smooth in-plane wind ``w(h)`` as a CasADi function (zero without a profile).
 
@@ -111,15 +135,12 @@ def wind_function(altitude_m=None, wind_m_s=None, *, name: str = "wind") -> ca.F
     casadi.Function
         ``h_m -> w_m_s``.
     """
-    h = ca.SX.sym("h_m")
-    if altitude_m is None:
-        return ca.Function(name, [h], [0 * h], ["h_m"], ["w_m_s"])
-    tab = smooth_table(name + "_table", altitude_m, wind_m_s, method="pchip",
-                       extrapolate="constant")
-    return ca.Function(name, [h], [tab(h)], ["h_m"], ["w_m_s"])
+    tab = wind_table(altitude_m, wind_m_s, name=name + "_table")
+    h = ca.MX.sym("h_m")
+    return ca.Function(name, [h], [tab.function()(h)], ["h_m"], ["w_m_s"])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class AscentModel:
     """CasADi functions of the planar ascent (one copy, used by optimiser and simulator).
 
@@ -142,6 +163,14 @@ class AscentModel:
         Launch latitude and azimuth (clockwise from north).
     reference_area_m2 : float
         Aerodynamic reference area.
+    atmosphere : str
+        ``"bspline"`` or ``"smooth"`` (:func:`ascent_model`).
+    constants : ndarray
+        The scalar run-time inputs, ordered as :data:`CONSTANT_NAMES`.
+    wind_table : HermiteTable or casadi.Function
+        The wind profile (a fixed function when one was given).
+    aero_table : HermiteTable
+        ``[C_A, C_N_alpha]`` versus Mach.
     """
 
     dynamics: ca.Function
@@ -153,6 +182,46 @@ class AscentModel:
     latitude_rad: float
     azimuth_rad: float
     reference_area_m2: float
+    atmosphere: str = "bspline"
+    constants: np.ndarray | None = None
+    wind_table: HermiteTable | ca.Function | None = None
+    aero_table: HermiteTable | None = None
+    _maps: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def build(cls, *, atmosphere, constants, wind_table, aero_table, planet, latitude_rad,
+              azimuth_rad) -> AscentModel:
+        """Bind the run-time inputs into numeric functions (see :func:`ascent_model`)."""
+        fixed = isinstance(wind_table, ca.Function)
+        fn = AscentFunctions(atmosphere, ca.DM(constants),
+                             wind_table if fixed else tuple(ca.DM(v) for v in
+                                                            wind_table.inputs()),
+                             tuple(ca.DM(v) for v in aero_table.inputs()))
+        x = ca.MX.sym("x", 5)
+        theta = ca.MX.sym("theta")
+        prop = ca.MX.sym("prop", 4)
+        w = ca.MX.sym("w")
+        h = ca.MX.sym("h_m")
+        args, names = [x, theta, prop, w], ["x", "theta", "prop", "w"]
+        dyn = ca.Function("ascent_dynamics", args, [fn.dynamics(*args)], names, ["xdot"])
+        outs = ca.Function("ascent_outputs", args, [fn.outputs(*args)], names, ["y"])
+        orbit = ca.Function("ascent_orbit", [x], [fn.orbit(x)], ["x"], ["orbit"])
+        wind = ca.Function("wind", [h], [fn.wind(h)], ["h_m"], ["w_m_s"])
+        return cls(dynamics=dyn, outputs=outs, gamma_air=fn.gamma_air, orbit=orbit, wind=wind,
+                   planet=planet, latitude_rad=latitude_rad, azimuth_rad=azimuth_rad,
+                   reference_area_m2=float(constants[0]), atmosphere=atmosphere,
+                   constants=np.asarray(constants, dtype=float), wind_table=wind_table,
+                   aero_table=aero_table)
+
+    @property
+    def radius_m(self) -> float:
+        """Planet radius."""
+        return self.planet.radius_m
+
+    @property
+    def mu_m3_s2(self) -> float:
+        """Gravitational parameter."""
+        return self.planet.mu_m3_s2
 
     def rhs(self, x, theta, prop):
         """Dynamics with the model's wind profile composed: ``xdot(x, theta, prop)``."""
@@ -182,17 +251,21 @@ class AscentModel:
         """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n = x.shape[1]
-        w = np.asarray(self.wind.map(n)(x[0:1, :])).reshape(1, n)
-        y = np.asarray(self.outputs.map(n)(x, np.reshape(theta, (1, n)),
-                                            np.reshape(prop, (4, n)), w))
+        if n not in self._maps:
+            if len(self._maps) > 32:
+                self._maps.clear()
+            self._maps[n] = (self.wind.map(n), self.outputs.map(n))
+        wind_n, out_n = self._maps[n]
+        w = np.asarray(wind_n(x[0:1, :])).reshape(1, n)
+        y = np.asarray(out_n(x, np.reshape(theta, (1, n)), np.reshape(prop, (4, n)), w))
         return {k: y[i] for i, k in enumerate(OUTPUT_NAMES)}
 
 
-def _great_circle(s, planet: Planet, lat0: float, az0: float):
+def _great_circle(s, radius, sin_lat0, cos_lat0, cos_az0):
     """Sine of latitude and ``cos(lat) cos(az)`` at ground arc ``s`` along the circle."""
-    d = s / planet.radius_m
-    sin_lat = np.sin(lat0) * ca.cos(d) + np.cos(lat0) * ca.sin(d) * np.cos(az0)
-    cos_lat_cos_az = -np.sin(lat0) * ca.sin(d) + np.cos(lat0) * ca.cos(d) * np.cos(az0)
+    d = s / radius
+    sin_lat = sin_lat0 * ca.cos(d) + cos_lat0 * ca.sin(d) * cos_az0
+    cos_lat_cos_az = -sin_lat0 * ca.sin(d) + cos_lat0 * ca.cos(d) * cos_az0
     return sin_lat, cos_lat_cos_az
 
 
@@ -237,6 +310,153 @@ def atmosphere_bspline() -> ca.Function:
                        ["T_K", "p_Pa", "rho_kg_m3", "a_m_s"])
 
 
+CONSTANT_NAMES = ("reference_area_m2", "omega_rad_s", "mu_m3_s2", "radius_m", "sin_lat0",
+                  "cos_lat0", "sin_az0", "cos_az0")
+"""Order of :attr:`AscentModel.constants`, the scalar run-time inputs of the model."""
+
+
+@functools.lru_cache(maxsize=4)
+def _core(atmosphere: str):
+    """The model's SX functions with every number of the vehicle as an input.
+
+    ``mach(x, theta, w)``; ``physics(x, theta, prop, w, coef[2], c) -> (xdot, y)`` with
+    ``coef = [C_A, C_N_alpha]`` at that Mach number and ``c`` ordered as
+    :data:`CONSTANT_NAMES`; ``gamma_air(x, w)``; ``orbit(x, c)``.
+    """
+    atm = atmosphere_bspline() if atmosphere == "bspline" else atmosphere_function()
+    x = ca.SX.sym("x", 5)
+    theta = ca.SX.sym("theta_rad")
+    prop = ca.SX.sym("prop", 4)
+    w = ca.SX.sym("w_m_s")
+    coef = ca.SX.sym("coef", 2)
+    c = ca.SX.sym("c", len(CONSTANT_NAMES))
+    S, omega, mu, R, s_lat0, c_lat0, s_az0, c_az0 = (c[i] for i in range(len(CONSTANT_NAMES)))
+    h, s, V, gam, m = x[0], x[1], x[2], x[3], x[4]
+    t_vac, t_sl, mdot, lock = prop[0], prop[1], prop[2], prop[3]
+    r = R + h
+    _, p_pa, rho, a_snd = atm(h)
+    # air-relative velocity (downrange, up), with a tiny floor along the body axis
+    vx = V * ca.cos(gam) + w + _V_EPS * ca.cos(theta)
+    vy = V * ca.sin(gam) + _V_EPS * ca.sin(theta)
+    va2 = vx * vx + vy * vy
+    va = ca.sqrt(va2)
+    mach_f = ca.Function("ascent_mach", [x, theta, w], [va / a_snd])
+    gam_a = ca.atan2(vy, vx)
+    alpha = ca.atan2(ca.sin(theta) * vx - ca.cos(theta) * vy,
+                     ca.cos(theta) * vx + ca.sin(theta) * vy)
+    alpha_w = gam - gam_a
+    q = 0.5 * rho * va2
+    mach = va / a_snd
+    c_a, c_na = coef[0], coef[1]
+    thrust = t_vac - (t_vac - t_sl) * p_pa / P_SL_PA
+    f_ax = thrust - q * S * c_a  # along the body axis
+    f_n = q * S * c_na * alpha  # along the body normal (-sin theta, cos theta)
+    d = theta - gam
+    f_t = f_ax * ca.cos(d) - f_n * ca.sin(d)
+    f_g = f_ax * ca.sin(d) + f_n * ca.cos(d)
+    g = mu / (r * r)
+    v_den = ca.fmax(V, _V_DEN)
+    # rotation terms on the great circle (in-plane components)
+    c0 = c_lat0 * s_az0  # cos(lat) sin(az), constant along the circle
+    sin_lat, clca = _great_circle(s, R, s_lat0, c_lat0, c_az0)
+    cos_lat2 = 1.0 - sin_lat * sin_lat
+    cen_t = omega**2 * r * (ca.sin(gam) * cos_lat2 - ca.cos(gam) * sin_lat * clca)
+    cen_n = omega**2 * r * (ca.cos(gam) * cos_lat2 + ca.sin(gam) * sin_lat * clca)
+    cor_n = 2.0 * omega * V * c0
+    h_dot = V * ca.sin(gam)
+    s_dot = R * V * ca.cos(gam) / r
+    v_dot = f_t / m - g * ca.sin(gam) + cen_t
+    gam_dot = (f_g / m - (g - V * V / r) * ca.cos(gam) + cor_n + cen_n) / v_den
+    gam_dot = (1 - lock) * gam_dot
+    xdot = ca.vertcat(h_dot, s_dot, v_dot, gam_dot, -mdot)
+    y = ca.vertcat(q, mach, alpha, alpha_w, q * alpha, f_ax / m, gam_a, va, thrust)
+    phys = ca.Function("ascent_physics", [x, theta, prop, w, coef, c], [xdot, y],
+                       ["x", "theta", "prop", "w", "coef", "c"], ["xdot", "y"])
+    xg = ca.SX.sym("x", 5)
+    wg = ca.SX.sym("w_m_s")
+    gam_air = ca.Function("ascent_gamma_air", [xg, wg],
+                          [ca.atan2(xg[2] * ca.sin(xg[3]), xg[2] * ca.cos(xg[3]) + wg)],
+                          ["x", "w"], ["gamma_air"])
+    # inertial velocity: in-plane (radial, along-track) + cross-plane Omega x r
+    v_along = V * ca.cos(gam) + omega * r * c0
+    v_cross2 = (omega * r * clca) ** 2  # cos(lat) cos(az) on the circle
+    v_rad = V * ca.sin(gam)
+    v_i2 = v_rad**2 + v_along**2 + v_cross2
+    energy = 0.5 * v_i2 - mu / r
+    h2 = r * r * (v_along**2 + v_cross2)
+    ecc = ca.sqrt(ca.fmax(1.0 + 2.0 * energy * h2 / mu**2, 0.0))
+    sma = -mu / (2.0 * energy)
+    orbit = ca.Function("ascent_orbit_p", [x, c],
+                        [ca.vertcat(r, ca.sqrt(v_i2), energy, h2,
+                                    sma * (1 - ecc) - R, sma * (1 + ecc) - R)],
+                        ["x", "c"], ["orbit"])
+    return mach_f, phys, gam_air, orbit
+
+
+class AscentFunctions:
+    """The model's expressions for given (numeric or symbolic) run-time inputs.
+
+    Parameters
+    ----------
+    atmosphere : str
+        ``"bspline"`` or ``"smooth"``.
+    constants : casadi.DM or casadi.MX
+        Ordered as :data:`CONSTANT_NAMES`.
+    wind : tuple of three (grid, data, ends) or casadi.Function
+        Inputs of :func:`lvctl.models.tables.table_evaluator` (one column), or a fixed
+        function ``h -> w``.
+    aero : tuple of three
+        Inputs of the two-column Mach table ``[C_A, C_N_alpha]``.
+
+    Notes
+    -----
+    Used with numbers by :class:`AscentModel` and with MX symbols by
+    :mod:`lvctl.trajectory.kernels`, so both evaluate one definition.
+    """
+
+    def __init__(self, atmosphere, constants, wind, aero):
+        self._mach, self._phys, self.gamma_air, self._orbit = _core(atmosphere)
+        self.constants = constants
+        self._wind = wind
+        self._aero = aero
+        self.radius_m = constants[CONSTANT_NAMES.index("radius_m")]
+        self.mu_m3_s2 = constants[CONSTANT_NAMES.index("mu_m3_s2")]
+
+    def wind(self, h):
+        """In-plane wind at altitude ``h``."""
+        if isinstance(self._wind, ca.Function):
+            return self._wind(h)
+        return self._table(h, self._wind, 1)
+
+    def _table(self, x, inputs, k):
+        """A table's value at ``x`` (a hook: the optimiser kernels record the intervals)."""
+        return hermite_eval(x, *inputs, k=k)
+
+    def _both(self, x, theta, prop, w):
+        coef = self._table(self._mach(x, theta, w), self._aero, 2)
+        return self._phys(x, theta, prop, w, coef, self.constants)
+
+    def dynamics(self, x, theta, prop, w):
+        """``xdot`` for a given wind."""
+        return self._both(x, theta, prop, w)[0]
+
+    def outputs(self, x, theta, prop, w):
+        """Outputs (:data:`OUTPUT_NAMES`) for a given wind."""
+        return self._both(x, theta, prop, w)[1]
+
+    def rhs(self, x, theta, prop):
+        """Dynamics with the wind profile composed."""
+        return self.dynamics(x, theta, prop, self.wind(x[0]))
+
+    def out(self, x, theta, prop):
+        """Outputs with the wind profile composed."""
+        return self.outputs(x, theta, prop, self.wind(x[0]))
+
+    def orbit(self, x):
+        """Orbit outputs of a state."""
+        return self._orbit(x, self.constants)
+
+
 def ascent_model(
     vehicle,
     *,
@@ -271,6 +491,9 @@ def ascent_model(
     Returns
     -------
     AscentModel
+        Its tables and constants are run-time inputs of one set of functions
+        (:attr:`AscentModel.constants`, ``wind_table``, ``aero_table``): the compiled
+        optimiser kernels do not change with the vehicle or the wind.
 
     References
     ----------
@@ -283,96 +506,31 @@ def ascent_model(
         mission.launch_azimuth_rad if mission is not None else 0.5 * np.pi)
     omega = planet.omega_rad_s if rotating else 0.0
     planet_used = Planet(planet.mu_m3_s2, planet.radius_m, omega)
-    cn_alpha, _ = vehicle.aero.totals
-    aero = smooth_table(f"{vehicle.name}_aero", np.asarray(vehicle.aero.mach),
-                        np.column_stack([vehicle.aero.ca, cn_alpha]), method="pchip",
-                        extrapolate="constant")
     if atmosphere not in ("bspline", "smooth"):
         raise InputError(f"atmosphere must be 'bspline' or 'smooth', got {atmosphere!r}")
-    atm = atmosphere_bspline() if atmosphere == "bspline" else atmosphere_function()
+    cn_alpha, _ = vehicle.aero.totals
+    aero = hermite_table(f"{vehicle.name}_aero", np.asarray(vehicle.aero.mach),
+                         np.column_stack([vehicle.aero.ca, cn_alpha]), method="pchip")
     S = float(vehicle.geometry.reference_area_m2)
-    wind_f = _wind_from(wind)
-
-    x = ca.SX.sym("x", 5)
-    theta = ca.SX.sym("theta_rad")
-    prop = ca.SX.sym("prop", 4)
-    w = ca.SX.sym("w_m_s")
-    h, s, V, gam, m = x[0], x[1], x[2], x[3], x[4]
-    t_vac, t_sl, mdot, lock = prop[0], prop[1], prop[2], prop[3]
-    R, mu = planet_used.radius_m, planet_used.mu_m3_s2
-    r = R + h
-    _, p_pa, rho, a_snd = atm(h)
-    # air-relative velocity (downrange, up), with a tiny floor along the body axis
-    vx = V * ca.cos(gam) + w + _V_EPS * ca.cos(theta)
-    vy = V * ca.sin(gam) + _V_EPS * ca.sin(theta)
-    va2 = vx * vx + vy * vy
-    va = ca.sqrt(va2)
-    gam_a = ca.atan2(vy, vx)
-    alpha = ca.atan2(ca.sin(theta) * vx - ca.cos(theta) * vy,
-                     ca.cos(theta) * vx + ca.sin(theta) * vy)
-    alpha_w = gam - gam_a
-    q = 0.5 * rho * va2
-    mach = va / a_snd
-    coef = aero(mach)
-    c_a, c_na = coef[0], coef[1]
-    thrust = t_vac - (t_vac - t_sl) * p_pa / P_SL_PA
-    f_ax = thrust - q * S * c_a  # along the body axis
-    f_n = q * S * c_na * alpha  # along the body normal (-sin theta, cos theta)
-    d = theta - gam
-    f_t = f_ax * ca.cos(d) - f_n * ca.sin(d)
-    f_g = f_ax * ca.sin(d) + f_n * ca.cos(d)
-    g = mu / (r * r)
-    v_den = ca.fmax(V, _V_DEN)
-    # rotation terms on the great circle (in-plane components)
-    c0 = np.cos(lat0) * np.sin(az0)  # cos(lat) sin(az), constant along the circle
-    sin_lat, clca = _great_circle(s, planet_used, lat0, az0)
-    cos_lat2 = 1.0 - sin_lat * sin_lat
-    cen_t = omega**2 * r * (ca.sin(gam) * cos_lat2 - ca.cos(gam) * sin_lat * clca)
-    cen_n = omega**2 * r * (ca.cos(gam) * cos_lat2 + ca.sin(gam) * sin_lat * clca)
-    cor_n = 2.0 * omega * V * c0
-    h_dot = V * ca.sin(gam)
-    s_dot = R * V * ca.cos(gam) / r
-    v_dot = f_t / m - g * ca.sin(gam) + cen_t
-    gam_dot = (f_g / m - (g - V * V / r) * ca.cos(gam) + cor_n + cen_n) / v_den
-    gam_dot = (1 - lock) * gam_dot
-    xdot = ca.vertcat(h_dot, s_dot, v_dot, gam_dot, -mdot)
-    dyn = ca.Function("ascent_dynamics", [x, theta, prop, w], [xdot],
-                      ["x", "theta", "prop", "w"], ["xdot"])
-    y = ca.vertcat(q, mach, alpha, alpha_w, q * alpha, f_ax / m, gam_a, va, thrust)
-    outs = ca.Function("ascent_outputs", [x, theta, prop, w], [y],
-                       ["x", "theta", "prop", "w"], ["y"])
-    gam_air = ca.Function("ascent_gamma_air", [x, w], [ca.atan2(V * ca.sin(gam),
-                                                                 V * ca.cos(gam) + w)],
-                          ["x", "w"], ["gamma_air"])
-    # inertial velocity: in-plane (radial, along-track) + cross-plane Omega x r
-    v_along = V * ca.cos(gam) + omega * r * c0
-    v_cross2 = (omega * r * clca) ** 2  # cos(lat) cos(az) on the circle
-    v_rad = V * ca.sin(gam)
-    v_i2 = v_rad**2 + v_along**2 + v_cross2
-    energy = 0.5 * v_i2 - mu / r
-    h2 = r * r * (v_along**2 + v_cross2)
-    ecc = ca.sqrt(ca.fmax(1.0 + 2.0 * energy * h2 / mu**2, 0.0))
-    sma = -mu / (2.0 * energy)
-    orbit = ca.Function("ascent_orbit", [x],
-                        [ca.vertcat(r, ca.sqrt(v_i2), energy, h2,
-                                    sma * (1 - ecc) - R, sma * (1 + ecc) - R)],
-                        ["x"], ["orbit"])
-    return AscentModel(dynamics=dyn, outputs=outs, gamma_air=gam_air, orbit=orbit,
-                       wind=wind_f, planet=planet_used, latitude_rad=float(lat0),
-                       azimuth_rad=float(az0), reference_area_m2=S)
+    consts = np.array([S, omega, planet_used.mu_m3_s2, planet_used.radius_m, np.sin(lat0),
+                       np.cos(lat0), np.sin(az0), np.cos(az0)])
+    wind_tab = _wind_from(wind)
+    return AscentModel.build(atmosphere=atmosphere, constants=consts, wind_table=wind_tab,
+                             aero_table=aero, planet=planet_used, latitude_rad=float(lat0),
+                             azimuth_rad=float(az0))
 
 
-def _wind_from(wind) -> ca.Function:
+def _wind_from(wind) -> HermiteTable | ca.Function:
     if wind is None:
-        return wind_function()
+        return wind_table()
     if isinstance(wind, ca.Function):
         return wind
     if hasattr(wind, "altitude_m") and hasattr(wind, "wind_m_s"):
-        return wind_function(np.asarray(wind.altitude_m), np.asarray(wind.wind_m_s))
+        return wind_table(np.asarray(wind.altitude_m), np.asarray(wind.wind_m_s))
     try:
         alt, spd = wind
     except (TypeError, ValueError):
         raise InputError(
             "wind must be a WindProfile, a casadi.Function h -> w or a pair "
             f"(altitude_m, wind_m_s); got {type(wind).__name__}") from None
-    return wind_function(np.asarray(alt, dtype=float), np.asarray(spd, dtype=float))
+    return wind_table(np.asarray(alt, dtype=float), np.asarray(spd, dtype=float))

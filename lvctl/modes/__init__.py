@@ -17,19 +17,26 @@ Conventions (docs/develop.md): ``x`` from the gimbal, forward positive; ``phi_i(
 bending moment positive bending the nose toward ``+z``.
 """
 
-from lvctl.modes.axial import AxialModeSet, axial_force_partials, axial_modes
-from lvctl.modes.beam import ModeSet, beam_modes
-from lvctl.modes.fem import PointMass
-from lvctl.modes.series import ModeSeries, beam_modes_series
-from lvctl.modes.loads import (
-    MomentPartials,
-    RigidLoadPartials,
-    distributed_load_moment,
-    inertia_moment_partials,
-    modal_load_integrals,
-    point_force_moment,
-    rigid_load_partials,
-)
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "AxialModeSet": "axial",
+    "axial_force_partials": "axial",
+    "axial_modes": "axial",
+    "ModeSet": "beam",
+    "beam_modes": "beam",
+    "PointMass": "fem",
+    "ModeSeries": "series",
+    "beam_modes_series": "series",
+    "MomentPartials": "loads",
+    "RigidLoadPartials": "loads",
+    "distributed_load_moment": "loads",
+    "inertia_moment_partials": "loads",
+    "modal_load_integrals": "loads",
+    "point_force_moment": "loads",
+    "rigid_load_partials": "loads",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "PointMass",

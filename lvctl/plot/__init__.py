@@ -4,7 +4,12 @@ Functions return a matplotlib Figure and optionally save it atomically; no pyplo
 state is used.
 """
 
-from lvctl.plot.common import save_figure
-from lvctl.plot.vehicle import plot_vehicle
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "save_figure": "common",
+    "plot_vehicle": "vehicle",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = ["save_figure", "plot_vehicle"]

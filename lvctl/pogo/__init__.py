@@ -7,54 +7,63 @@ References
    system with pogo", NASA (1972).
 """
 
-from lvctl.pogo.config import FeedError, load_feed, parse_feed
-from lvctl.pogo.coupled import (
-    CONFIGURATIONS,
-    ControlSystem,
-    CoupledEngine,
-    CoupledFeedline,
-    CoupledModel,
-    SloshMode,
-    StructuralMode,
-    assemble_coupled,
-)
-from lvctl.pogo.descriptor import (
-    ModeDamping,
-    PogoPencil,
-    mode_damping,
-    pencil_feed_response,
-    pogo_modes,
-    pogo_pencil,
-    unstable_root_count,
-)
-from lvctl.pogo.interaction import InteractionTable, interaction_coefficient, interaction_table
-from lvctl.pogo.maps import StabilityMap, critical_bubble_frequency, stability_map
-from lvctl.pogo.modal_root import ModalRoot, modal_root, unstable_roots_in_band
-from lvctl.pogo.model import (
-    Accumulator,
-    AxialMode,
-    Engine,
-    FeedLine,
-    FeedSystem,
-    ModalState,
-    VehicleModeSpec,
-)
-from lvctl.pogo.nyquist import NyquistResult, frequency_grid, pogo_nyquist
-from lvctl.pogo.statespace import closed_loop_statespace, pogo_statespace
-from lvctl.pogo.sweeps import SWEEP_PARAMETERS, SweepResult, representative_model, sweep
-from lvctl.pogo.transfer import (
-    bubble_frequency_hz,
-    feed_response,
-    loop_gain,
-    mori_open_loop,
-    resonant_bubble_frequency,
-)
-from lvctl.pogo.vehicle_modes import (
-    bundled_feed_path,
-    default_mode_times,
-    feed_with_vehicle_modes,
-    vehicle_pogo_modes,
-)
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "FeedError": "config",
+    "load_feed": "config",
+    "parse_feed": "config",
+    "CONFIGURATIONS": "coupled",
+    "ControlSystem": "coupled",
+    "CoupledEngine": "coupled",
+    "CoupledFeedline": "coupled",
+    "CoupledModel": "coupled",
+    "SloshMode": "coupled",
+    "StructuralMode": "coupled",
+    "assemble_coupled": "coupled",
+    "ModeDamping": "descriptor",
+    "PogoPencil": "descriptor",
+    "mode_damping": "descriptor",
+    "pencil_feed_response": "descriptor",
+    "pogo_modes": "descriptor",
+    "pogo_pencil": "descriptor",
+    "unstable_root_count": "descriptor",
+    "InteractionTable": "interaction",
+    "interaction_coefficient": "interaction",
+    "interaction_table": "interaction",
+    "StabilityMap": "maps",
+    "critical_bubble_frequency": "maps",
+    "stability_map": "maps",
+    "ModalRoot": "modal_root",
+    "modal_root": "modal_root",
+    "unstable_roots_in_band": "modal_root",
+    "Accumulator": "model",
+    "AxialMode": "model",
+    "Engine": "model",
+    "FeedLine": "model",
+    "FeedSystem": "model",
+    "ModalState": "model",
+    "VehicleModeSpec": "model",
+    "NyquistResult": "nyquist",
+    "frequency_grid": "nyquist",
+    "pogo_nyquist": "nyquist",
+    "closed_loop_statespace": "statespace",
+    "pogo_statespace": "statespace",
+    "SWEEP_PARAMETERS": "sweeps",
+    "SweepResult": "sweeps",
+    "representative_model": "sweeps",
+    "sweep": "sweeps",
+    "bubble_frequency_hz": "transfer",
+    "feed_response": "transfer",
+    "loop_gain": "transfer",
+    "mori_open_loop": "transfer",
+    "resonant_bubble_frequency": "transfer",
+    "bundled_feed_path": "vehicle_modes",
+    "default_mode_times": "vehicle_modes",
+    "feed_with_vehicle_modes": "vehicle_modes",
+    "vehicle_pogo_modes": "vehicle_modes",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "Accumulator", "AxialMode", "Engine", "FeedLine", "FeedSystem", "ModalState",

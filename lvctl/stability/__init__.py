@@ -1,23 +1,22 @@
 """Stability analysis: loops, margins, sampled data, multirate loops, pencils."""
 
-from lvctl.stability.pencil import PencilModes, quadratic_eigen
+from lvctl._lazy import lazy_exports
 
-__all__ = ["PencilModes", "quadratic_eigen"]
+_EXPORTS = {
+    "PencilModes": "pencil",
+    "quadratic_eigen": "pencil",
+    "Margins": "margins",
+    "loop_response": "margins",
+    "margins": "margins",
+    "MultirateResult": "multirate",
+    "multirate_closed_loop": "multirate",
+    "aliased_response": "sampled",
+    "sampled_loop": "sampled",
+    "zoh_approximation": "sampled",
+    "zoh_discretise": "sampled",
+    "freqresp_batch": "freqresp",
+    "freqresp_systems": "freqresp",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-from lvctl.stability.margins import Margins, loop_response, margins  # noqa: E402
-from lvctl.stability.multirate import MultirateResult, multirate_closed_loop  # noqa: E402
-from lvctl.stability.sampled import (  # noqa: E402
-    aliased_response,
-    sampled_loop,
-    zoh_approximation,
-    zoh_discretise,
-)
-
-__all__ += [
-    "Margins", "margins", "loop_response", "MultirateResult", "multirate_closed_loop",
-    "zoh_discretise", "sampled_loop", "aliased_response", "zoh_approximation",
-]
-
-from lvctl.stability.freqresp import freqresp_batch, freqresp_systems  # noqa: E402
-
-__all__ += ["freqresp_batch", "freqresp_systems"]
+__all__ = list(_EXPORTS)

@@ -11,12 +11,22 @@ Public API::
     vehicle_segments(vehicle) -> tuple[Segment, ...]
 """
 
-from lvctl.trajectory.optimise import optimise_ascent
-from lvctl.trajectory.options import AscentOptions, ResolvedTargets
-from lvctl.trajectory.program import PitchProgram, read_pitch_program
-from lvctl.trajectory.segments import Segment, vehicle_segments
-from lvctl.trajectory.simulate import SimulatedAscent, simulate_ascent
-from lvctl.trajectory.solution import AscentSolution, nominal_trajectory
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "optimise_ascent": "optimise",
+    "AscentOptions": "options",
+    "ResolvedTargets": "options",
+    "PitchProgram": "program",
+    "read_pitch_program": "program",
+    "Segment": "segments",
+    "vehicle_segments": "segments",
+    "SimulatedAscent": "simulate",
+    "simulate_ascent": "simulate",
+    "AscentSolution": "solution",
+    "nominal_trajectory": "solution",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "optimise_ascent",

@@ -1,19 +1,30 @@
-"""Per-interval derivative kernels of the shooting NLP, compiled to C and cached on disk.
+"""Per-interval derivative kernels of the shooting NLP, compiled to C once and cached.
 
 The NLP's only nonlinear parts are the RK4 step ``F`` of each interval and the node
 outputs ``Y`` (dynamic pressure, angle of attack, ``q alpha``, axial acceleration).
-Their Jacobians and the Hessians of ``lambda^T F`` and ``mu^T Y`` are built once per
-model as CasADi SX functions of the local inputs (:mod:`.problem` assembles the NLP's
-sparse Jacobian and Hessian from them with constant linear maps). Evaluated in CasADi's
-virtual machine the Hessian kernel costs about 40,000 instructions per interval and
-dominates the IPOPT iteration; generated as C and compiled by the system compiler
-(``$CC``, else ``cc``, ``-O1``) it runs about seven times faster.
+Their Jacobians and the Hessians of ``lambda^T F`` and ``mu^T Y`` are built once as
+CasADi functions of the local inputs (:mod:`.problem` assembles the NLP's sparse
+Jacobian and Hessian from them with constant linear maps).
 
-Compiled libraries are cached in ``$LVCTL_CACHE_DIR`` (default
-``~/.cache/lvctl/kernels``) under the SHA-256 of the CasADi version and the generated C
-code of the value kernels, so a vehicle, wind and rotation setting compiles once (a few seconds) and
-later runs load the library. Without a compiler, or if compiling fails, the same
-kernels run in the virtual machine (identical mathematics, slower).
+Every number of the vehicle and the wind is a run-time input of these kernels: the
+model constants and lift-off mass, the wind profile and the Mach table, both as
+padded Hermite tables (:mod:`lvctl.models.tables`). The generated code therefore
+depends only on the *structure*: the atmosphere form, the table capacities (512 wind
+rows, 64 Mach rows; a longer table doubles its capacity until it fits) and the CasADi
+version. One library serves every vehicle and every wind of that structure: a new wind
+or a new vehicle loads it from the disk cache and does not compile (a wind of more
+than 512 rows compiles once per doubling of the capacity).
+
+Cache (``$LVCTL_CACHE_DIR``, default ``~/.cache/lvctl/kernels``). A library is built in
+a private temporary folder inside the cache and renamed into place only when
+complete, with its SHA-256 recorded beside it (written the same way); a stopped or
+failed compile leaves nothing. A library is loaded only if the folder belongs to the
+user and is not writable by others, and the recorded checksum matches. The compile
+is bounded: generated code over ``LVCTL_KERNEL_MAX_C_BYTES`` (default 8 MB) or a
+compiler running past ``LVCTL_COMPILE_TIMEOUT_S`` (default 120 s) is abandoned, and
+the same kernels run in CasADi's virtual machine (identical mathematics, slower),
+with a note on standard error. ``LVCTL_COMPILE_KERNELS=0`` or
+``AscentOptions(compile_kernels=False)`` choose the virtual machine directly.
 
 References
 ----------
@@ -27,26 +38,206 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import signal
+import stat
 import subprocess
+import sys
 import tempfile
-from dataclasses import dataclass, replace
+import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
-from lvctl.trajectory.phases import rk4_step, state_scale
+from lvctl.models.ascent import CONSTANT_NAMES, AscentFunctions
+from lvctl.models.tables import capacity_for, hermite_locate, hermite_local
+from lvctl.trajectory.phases import _scale, rk4
 from lvctl.trajectory.warmstart import interval_functions
 
-__all__ = ["Kernels", "shooting_kernels", "node_output_function", "cache_dir"]
+__all__ = ["Kernels", "KernelStructure", "shooting_kernels", "kernel_structure",
+           "node_output_function", "cache_dir"]
 
-_VERSION = "2"  # bump when the kernel definitions change
+_VERSION = "3"  # bump when the kernel definitions change
 _NAMES = ("F", "Y", "R", "K", "JF", "HF", "JY", "HY")
+_OWN_INPUTS = {"F": 2, "Y": 2, "R": 2, "K": 2, "JF": 2, "HF": 3, "JY": 2, "HY": 3}
+_WIND_CAPACITY = 512
+_AERO_CAPACITY = 64
+_MAX_C_BYTES = 8_000_000
+_TIMEOUT_S = 120.0
 _memo: dict = {}
 
 
 @dataclass(frozen=True)
+class KernelStructure:
+    """What the generated code depends on (the cache key, with the CasADi version).
+
+    Attributes
+    ----------
+    atmosphere : str
+        ``"bspline"`` or ``"smooth"``.
+    wind_capacity : int
+        Padded wind-table length (0: a fixed wind function, baked into the code).
+    aero_capacity : int
+        Padded Mach-table length.
+    wind_key : str
+        SHA-256 of a fixed wind function's serialisation ("" for a wind table).
+    """
+
+    atmosphere: str
+    wind_capacity: int
+    aero_capacity: int
+    wind_key: str = ""
+
+    def key(self) -> str:
+        """Cache key: the structure, the kernel version and the CasADi version."""
+        text = f"{ca.__version__}|{_VERSION}|{self.atmosphere}|{self.wind_capacity}|" \
+               f"{self.aero_capacity}|{self.wind_key}"
+        return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+def kernel_structure(model) -> KernelStructure:
+    """The :class:`KernelStructure` of an :class:`~lvctl.models.ascent.AscentModel`."""
+    wt = model.wind_table
+    if isinstance(wt, ca.Function):
+        wind_cap, wkey = 0, hashlib.sha256(wt.serialize().encode()).hexdigest()[:24]
+    else:
+        wind_cap, wkey = capacity_for(wt.n, _WIND_CAPACITY), ""
+    return KernelStructure(model.atmosphere, wind_cap,
+                           capacity_for(model.aero_table.n, _AERO_CAPACITY), wkey)
+
+
+def _symbols(st: KernelStructure) -> list:
+    c = ca.MX.sym("c", len(CONSTANT_NAMES) + 1)  # model constants, then lift-off mass
+    wind = [] if st.wind_capacity == 0 else [
+        ca.MX.sym("wind_grid", st.wind_capacity), ca.MX.sym("wind_data", 2 * st.wind_capacity),
+        ca.MX.sym("wind_ends", 3)]
+    aero = [ca.MX.sym("aero_grid", st.aero_capacity),
+            ca.MX.sym("aero_data", 4 * st.aero_capacity), ca.MX.sym("aero_ends", 3)]
+    return [c, *wind, *aero]
+
+
+def kernel_inputs(model, m0_kg: float, st: KernelStructure) -> tuple:
+    """The numeric run-time inputs of the kernels of ``model`` (see :func:`_symbols`)."""
+    vals = [ca.DM(np.append(model.constants, m0_kg))]
+    if st.wind_capacity:
+        vals += [ca.DM(v) for v in model.wind_table.inputs(st.wind_capacity)]
+    vals += [ca.DM(v) for v in model.aero_table.inputs(st.aero_capacity)]
+    return tuple(vals)
+
+
+def node_output_function(model, m0_kg, *, inputs=()) -> ca.Function:
+    """Node outputs ``(z[6], t, par[7], *inputs) -> [q, alpha, q alpha, axial accel]``."""
+    z = ca.MX.sym("z", 6)
+    t = ca.MX.sym("t")
+    par = ca.MX.sym("par", 7)
+    return ca.Function("node_out", [z, t, par, *inputs], [_node_out(model, m0_kg, z, t, par)])
+
+
+def _node_out(model, m0_kg, z, t, par):
+    sc = _scale(m0_kg)
+    x = z * sc
+    thr = par[0] + par[1] * (t - par[2])
+    prop = ca.vertcat(thr * par[3], thr * par[4], thr * par[5], par[6])
+    y = model.out(x[0:5], x[5], prop)
+    return ca.vertcat(y[0], y[2], y[4], y[5])
+
+
+class _Locating(AscentFunctions):
+    """Evaluates the tables and records each evaluation's interval data, in order."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.records: list = []
+
+    def _table(self, x, inputs, k):
+        loc = hermite_locate(x, *inputs, k=k)
+        self.records.append(loc)
+        return hermite_local(x, loc, k=k)
+
+
+class _Local(AscentFunctions):
+    """Evaluates the tables from given interval data (SX symbols), in the same order."""
+
+    def __init__(self, atmosphere, constants, wind, slots):
+        super().__init__(atmosphere, constants, wind, ())
+        self._slots = list(slots)
+
+    def _table(self, x, inputs, k):
+        return hermite_local(x, self._slots.pop(0), k=k)
+
+
+def _split(name: str, expr_of, own: list, syms: list, st: KernelStructure, fixed_wind):
+    """Value, Jacobian and Lagrangian-Hessian kernels of ``expr_of(model, m0, *own)``.
+
+    The tables' interval data are located in MX (bisection, parametric indexing) and
+    passed to an SX function of the local cubics, whose derivatives are CasADi's SX
+    algorithmic differentiation: the located data are constant on each interval, so
+    these are the exact derivatives of the piecewise-cubic tables (the interval index
+    has derivative zero), and the SX code does not grow with the tables.
+    """
+    nc = len(CONSTANT_NAMES)
+    c = syms[0]
+    wind, aero = _table_inputs(st, syms, fixed_wind)
+    finder = _Locating(st.atmosphere, c[:nc], wind, aero)
+    expr_of(finder, c[nc], *own)
+    loc = ca.vertcat(*finder.records)
+    sizes = [r.numel() for r in finder.records]
+    own_s = [ca.SX.sym(o.name(), o.sparsity()) for o in own]
+    c_s = ca.SX.sym("c", nc + 1)
+    loc_s = ca.SX.sym("loc", max(loc.numel(), 1))
+    slots = ca.vertsplit(loc_s, list(np.cumsum([0, *sizes]))) if sizes else []
+    local = _Local(st.atmosphere, c_s[:nc], fixed_wind if st.wind_capacity == 0 else (),
+                   slots)
+    val = expr_of(local, c_s[nc], *own_s)
+    a = own_s[0]
+    lam = ca.SX.sym("lam", val.numel())
+    hess, _ = ca.hessian(ca.dot(lam, val), a)
+    args_s = [*own_s, c_s, loc_s]
+    f_s = ca.Function(f"lvk_{name}_local", args_s, [val])
+    j_s = ca.Function(f"lvk_J{name}_local", args_s, [ca.jacobian(val, a)])
+    h_s = ca.Function(f"lvk_H{name}_local", [*own_s, lam, c_s, loc_s], [ca.densify(hess)])
+    lam_m = ca.MX.sym("lam", val.numel())
+    loc_m = loc if sizes else ca.MX(1, 1)
+    return {name: ca.Function(f"lvk_{name}", [*own, *syms], [f_s(*own, c, loc_m)]),
+            "J" + name: ca.Function(f"lvk_J{name}", [*own, *syms], [j_s(*own, c, loc_m)]),
+            "H" + name: ca.Function(f"lvk_H{name}", [*own, lam_m, *syms],
+                                    [h_s(*own, lam_m, c, loc_m)])}
+
+
+def _table_inputs(st: KernelStructure, syms: list, fixed_wind):
+    if st.wind_capacity:
+        return tuple(syms[1:4]), tuple(syms[4:7])
+    return fixed_wind, tuple(syms[1:4])
+
+
+def _parametric(st: KernelStructure, fixed_wind=None) -> dict:
+    """The kernels as MX functions ``(own inputs..., *run-time inputs)``."""
+    syms = _symbols(st)
+    nc = len(CONSTANT_NAMES)
+    w = ca.MX.sym("w", 9)
+    v = ca.MX.sym("v", 7)
+    par = ca.MX.sym("par", 7)
+    funcs = _split("F", lambda m, m0, w, par: rk4(m, m0, w[0:6], w[6], w[7], w[8], par),
+                   [w, par], syms, st, fixed_wind)
+    funcs.update(_split("Y", lambda m, m0, v, par: _node_out(m, m0, v[0:6], v[6], par),
+                        [v, par], syms, st, fixed_wind))
+    wind, aero = _table_inputs(st, syms, fixed_wind)
+    fn = AscentFunctions(st.atmosphere, syms[0][:nc], wind, aero)
+    funcs["R"], funcs["K"] = interval_functions(fn, syms[0][nc], inputs=syms)
+    return funcs
+
+
+def _bind(f: ca.Function, n_own: int, data: tuple, name: str | None = None) -> ca.Function:
+    """``f`` with its run-time inputs (after the first ``n_own``) fixed to ``data``."""
+    own = [ca.MX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(n_own)]
+    return ca.Function(name or f.name(), own, f.call([*own, *data]),
+                       [f.name_in(i) for i in range(n_own)],
+                       [f.name_out(i) for i in range(f.n_out())])
+
+
 class Kernels:
-    """The per-interval functions of one model.
+    """The per-interval functions of one model, bound to its numbers.
 
     Attributes
     ----------
@@ -61,77 +252,53 @@ class Kernels:
     JY, HY : casadi.Function
         Its Jacobian (4 x 7) and ``d2(mu^T Y)/dv2`` (7 x 7) for ``mu[4]``.
     compiled : bool
-        True if the derivative kernels are a compiled C library, False for the virtual
-        machine. ``F`` and ``Y`` (the values) are always SX functions, so that CasADi's
-        own algorithmic differentiation of the NLP still works.
+        True if the kernels are a compiled C library, False for the virtual machine.
+        ``F`` and ``Y`` are always the CasADi graphs, so that CasADi's own
+        algorithmic differentiation of an NLP built on them still works.
     source : str
         ``"compiled"`` (built now), ``"cache"`` (library loaded from the disk cache),
         ``"memory"`` (already loaded in this process) or ``"virtual machine"``.
     F_c, Y_c : casadi.Function
-        ``F`` and ``Y`` from the compiled library (values only, no derivatives; the
-        SX functions when not compiled).
+        ``F`` and ``Y`` from the compiled library (the graphs when not compiled).
     R_c, K_c : casadi.Function
         The warm-start interval functions (:func:`lvctl.trajectory.warmstart.interval_functions`),
-        compiled, or the SX functions.
+        compiled, or the graphs.
+    structure : KernelStructure
+        What the code depends on.
+    note : str
+        Why the kernels run in the virtual machine although compiling was asked ("").
     """
 
-    F: ca.Function
-    JF: ca.Function
-    HF: ca.Function
-    Y: ca.Function
-    JY: ca.Function
-    HY: ca.Function
-    compiled: bool
-    source: str = "virtual machine"
-    F_c: ca.Function | None = None
-    Y_c: ca.Function | None = None
-    R_c: ca.Function | None = None
-    K_c: ca.Function | None = None
+    def __init__(self, raw: dict, fast: dict, data: tuple, *, compiled: bool, source: str,
+                 structure: KernelStructure, note: str = ""):
+        self._fast = fast
+        self._data = data
+        self._maps: dict = {}
+        self.compiled = compiled
+        self.source = source
+        self.structure = structure
+        self.note = note
+        self.F = _bind(raw["F"], 2, data)
+        self.Y = _bind(raw["Y"], 2, data)
+        for name in ("JF", "HF", "JY", "HY"):
+            setattr(self, name, _bind(fast[name], _OWN_INPUTS[name], data))
+        for name in ("F", "Y", "R", "K"):
+            setattr(self, name + "_c", _bind(fast[name], 2, data, f"lvk_{name}_c"))
 
+    def map(self, name: str, n: int) -> ca.Function:
+        """Kernel ``name`` (``"F"``, ``"Y"``, ``"JF"``, ...) over ``n`` columns.
 
-def node_output_function(model, m0_kg: float) -> ca.Function:
-    """Node outputs ``(z[6], t, par[7]) -> [q, alpha, q alpha, axial accel]`` (scaled state)."""
-    sc = state_scale(m0_kg)
-    z = ca.SX.sym("z", 6)
-    t = ca.SX.sym("t")
-    par = ca.SX.sym("par", 7)
-    x = z * sc
-    thr = par[0] + par[1] * (t - par[2])
-    prop = ca.vertcat(thr * par[3], thr * par[4], thr * par[5], par[6])
-    y = model.out(x[0:5], x[5], prop)
-    return ca.Function("node_out", [z, t, par], [ca.vertcat(y[0], y[2], y[4], y[5])])
-
-
-def _values(model, m0_kg: float) -> dict:
-    step = rk4_step(model, m0_kg)
-    out = node_output_function(model, m0_kg)
-    w = ca.SX.sym("w", 9)
-    v = ca.SX.sym("v", 7)
-    par = ca.SX.sym("par", 7)
-    roll, kick = interval_functions(model, m0_kg)
-    return {"F": ca.Function("lvk_F", [w, par], [step(w[0:6], w[6], w[7], w[8], par)]),
-            "Y": ca.Function("lvk_Y", [v, par], [out(v[0:6], v[6], par)]),
-            "R": roll, "K": kick}
-
-
-def _vm(funcs: dict) -> Kernels:
-    d = _derivatives(funcs)
-    return Kernels(F=d["F"], Y=d["Y"], JF=d["JF"], HF=d["HF"], JY=d["JY"], HY=d["HY"],
-                   compiled=False, F_c=d["F"], Y_c=d["Y"], R_c=d["R"], K_c=d["K"])
-
-
-def _derivatives(funcs: dict) -> dict:
-    """Add the Jacobians and Lagrangian Hessians of ``F`` and ``Y`` (SX, exact AD)."""
-    out = dict(funcs)
-    for name, n_in, n_out, mult in (("F", 9, 6, "lam"), ("Y", 7, 4, "mu")):
-        a = ca.SX.sym("a", n_in)
-        par = ca.SX.sym("par", 7)
-        lam = ca.SX.sym(mult, n_out)
-        f = funcs[name](a, par)
-        h, _ = ca.hessian(ca.dot(lam, f), a)
-        out["J" + name] = ca.Function("lvk_J" + name, [a, par], [ca.jacobian(f, a)])
-        out["H" + name] = ca.Function("lvk_H" + name, [a, par, lam], [ca.densify(h)])
-    return out
+        The run-time inputs are passed once to all ``n`` evaluations (not copied per
+        column); compiled kernels when available.
+        """
+        key = (name, n)
+        if key not in self._maps:
+            f = self._fast[name]
+            k = _OWN_INPUTS[name]
+            mapped = f.map(f"{f.name()}_map{n}", "serial", n,
+                           list(range(k, f.n_in())), [])
+            self._maps[key] = _bind(mapped, k, self._data)
+        return self._maps[key]
 
 
 def cache_dir() -> Path:
@@ -140,58 +307,141 @@ def cache_dir() -> Path:
     return Path(env) if env else Path.home() / ".cache" / "lvctl" / "kernels"
 
 
-def _compiler() -> str | None:
-    cc = os.environ.get("CC", "cc")
-    return shutil.which(cc)
+def _note(text: str) -> None:
+    print(f"lvctl: note: {text}", file=sys.stderr, flush=True)
 
 
-def _compile(funcs: dict, key: str, folder: Path) -> Path | None:
-    """Generate C for the kernels and compile them (two compiler processes); None on failure."""
-    cc = _compiler()
-    if cc is None:
-        return None
-    lib = folder / f"lvk_{key}.so"
+def _env_float(name: str, default: float) -> float:
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(prefix="lvk_", dir=folder) as tmp:
+        return float(os.environ.get(name, default))
+    except ValueError:
+        return default
+
+
+def _safe_folder(folder: Path) -> str:
+    """Why ``folder`` must not hold loadable libraries ("" when it is fine)."""
+    try:
+        st = folder.stat()
+    except OSError as exc:
+        return f"cannot read {folder} ({exc.strerror})"
+    if hasattr(os, "getuid") and st.st_uid != os.getuid():
+        return f"{folder} belongs to another user"
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        return f"{folder} is writable by others (mode {stat.S_IMODE(st.st_mode):o})"
+    return ""
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=".tmp_", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _run(cmd: list[str], deadline: float) -> bool:
+    """Run a compiler command until ``deadline`` (monotonic); kill it past that."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        return proc.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
+    except BaseException:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        proc.wait()
+        raise
+
+
+def _compile(funcs: dict, key: str, folder: Path) -> tuple[Path | None, str]:
+    """Generate C for the kernels and compile them; ``(library, "")`` or ``(None, why)``."""
+    cc = shutil.which(os.environ.get("CC", "cc"))
+    if cc is None:
+        return None, "no C compiler found"
+    lib = folder / f"lvk_{key}.so"
+    max_bytes = _env_float("LVCTL_KERNEL_MAX_C_BYTES", _MAX_C_BYTES)
+    deadline = time.monotonic() + _env_float("LVCTL_COMPILE_TIMEOUT_S", _TIMEOUT_S)
+    try:
+        with tempfile.TemporaryDirectory(prefix=".build_", dir=folder) as tmp:
             groups = (("HF",), ("F", "JF", "Y", "JY", "HY", "R", "K"))
-            objs, procs = [], []
+            srcs = []
             for gi, names in enumerate(groups):
                 src = Path(tmp) / f"k{gi}.c"
                 cg = ca.CodeGenerator(src.name, {"with_header": False})
                 for n in names:
                     cg.add(funcs[n])
+                    if n in ("F", "Y"):  # reverse mode: CasADi's gradient of the Lagrangian
+                        cg.add(funcs[n].reverse(1))
                 cg.generate(tmp + os.sep)
-                obj = Path(tmp) / f"k{gi}.o"
-                objs.append(str(obj))
-                procs.append(subprocess.Popen([cc, "-O1", "-fPIC", "-c", str(src), "-o", str(obj)],
-                                              stdout=subprocess.DEVNULL,
-                                              stderr=subprocess.DEVNULL))
-            if any(p.wait() != 0 for p in procs):
-                return None
+                srcs.append(src)
+            size = sum(s.stat().st_size for s in srcs)
+            if size > max_bytes:
+                return None, f"generated code of {size / 1e6:.1f} MB is over the limit " \
+                             f"of {max_bytes / 1e6:.1f} MB (LVCTL_KERNEL_MAX_C_BYTES)"
+            procs = [subprocess.Popen([cc, "-O1", "-fPIC", "-c", str(s), "-o",
+                                       str(s.with_suffix(".o"))],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                      start_new_session=True) for s in srcs]
+            try:
+                ok = True
+                for p in procs:
+                    ok &= p.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
+            except subprocess.TimeoutExpired:
+                ok = None
+            finally:
+                for p in procs:
+                    if p.poll() is None:
+                        try:
+                            os.killpg(p.pid, signal.SIGKILL)
+                        except OSError:
+                            pass
+                        p.wait()
+            if ok is None:
+                return None, "the C compiler ran past LVCTL_COMPILE_TIMEOUT_S"
+            if not ok:
+                return None, "the C compiler failed"
             out = Path(tmp) / "lib.so"
-            if subprocess.run([cc, "-shared", "-o", str(out), *objs, "-lm"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode:
-                return None
+            try:
+                if not _run([cc, "-shared", "-o", str(out), *(str(s.with_suffix(".o"))
+                                                              for s in srcs), "-lm"],
+                            deadline):
+                    return None, "linking the kernels failed"
+            except subprocess.TimeoutExpired:
+                return None, "the linker ran past LVCTL_COMPILE_TIMEOUT_S"
+            digest = _sha256(out)
             os.replace(out, lib)  # atomic: a concurrent run sees the whole library or none
+            _write_atomic(lib.with_suffix(".sha256"), digest.encode())
+    except OSError as exc:
+        return None, f"cannot build in {folder} ({exc.strerror or exc})"
+    return lib, ""
+
+
+def _load(lib: Path) -> dict | None:
+    """The compiled kernels of ``lib`` if its recorded checksum matches, else None."""
+    try:
+        want = lib.with_suffix(".sha256").read_text().strip()
     except OSError:
         return None
-    return lib
-
-
-def _key(funcs: dict) -> str:
-    """SHA-256 of the C code of the value functions ``F``, ``Y``, ``R``, ``K``.
-
-    Not of ``serialize()``: that holds the derivative functions CasADi caches on the
-    shared atmosphere interpolants, so it changes during a session.
-    """
-    with tempfile.TemporaryDirectory(prefix="lvk_key_") as tmp:
-        cg = ca.CodeGenerator("key.c", {"with_header": False})
-        for n in ("F", "Y", "R", "K"):
-            cg.add(funcs[n])
-        cg.generate(tmp + os.sep)
-        src = (Path(tmp) / "key.c").read_text()
-    return hashlib.sha256((ca.__version__ + _VERSION + src).encode()).hexdigest()[:24]
+    if _sha256(lib) != want:
+        return None
+    try:
+        return {n: ca.external(f"lvk_{n}", str(lib)) for n in _NAMES}
+    except RuntimeError:
+        return None
 
 
 def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
@@ -209,29 +459,60 @@ def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
     -------
     Kernels
     """
-    funcs = _values(model, m0_kg)
+    st = kernel_structure(model)
+    fixed = model.wind_table if st.wind_capacity == 0 else None
     if not compile:
-        return _vm(funcs)
-    key = _key(funcs)
-    if key in _memo:
-        return replace(_memo[key], source="memory") if _memo[key].compiled else _memo[key]
+        return _vm_kernels(model, m0_kg, fixed)
+    data = kernel_inputs(model, m0_kg, st)
+    key = st.key()
+    if ("raw", key) not in _memo:
+        _memo[("raw", key)] = _parametric(st, fixed)
+    raw = _memo[("raw", key)]
+    if ("lib", key) in _memo:
+        fast, note = _memo[("lib", key)]
+        if fast is None:
+            return _vm_kernels(model, m0_kg, fixed, note)
+        return Kernels(raw, fast, data, compiled=True, source="memory", structure=st)
     folder = cache_dir()
     lib = folder / f"lvk_{key}.so"
-    source = "cache"
-    if not lib.exists():
-        funcs = _derivatives(funcs)
-        lib = _compile(funcs, key, folder)
-        source = "compiled"
-    kern = None
-    if lib is not None:
-        try:
-            ext = {n: ca.external(f"lvk_{n}", str(lib)) for n in _NAMES}
-            kern = Kernels(F=funcs["F"], Y=funcs["Y"], F_c=ext.pop("F"), Y_c=ext.pop("Y"),
-                           R_c=ext.pop("R"), K_c=ext.pop("K"), **ext, compiled=True,
-                           source=source)
-        except RuntimeError:
-            kern = None
-    if kern is None:
-        kern = _vm(funcs)
-    _memo[key] = kern
-    return kern
+    fast, source, note = None, "cache", ""
+    try:
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    except OSError as exc:
+        note = f"cannot create the kernel cache {folder} ({exc.strerror})"
+    if not note:
+        note = _safe_folder(folder)
+    if not note:
+        if lib.exists():
+            fast = _load(lib)
+        if fast is None:
+            t0 = time.perf_counter()
+            _note(f"compiling the optimiser kernels once into {folder} (about 20 s; "
+                  "later runs load them)")
+            built, note = _compile(raw, key, folder)
+            source = "compiled"
+            if built is not None:
+                fast = _load(built)
+                if fast is None:
+                    note = "the compiled library did not load"
+            if fast is not None:
+                _note(f"kernels compiled in {time.perf_counter() - t0:.1f} s")
+    if fast is None:
+        _note(f"{note}: the optimiser kernels run in CasADi's virtual machine (same "
+              "results, slower)")
+        _memo[("lib", key)] = (None, note)
+        return _vm_kernels(model, m0_kg, fixed, note)
+    _memo[("lib", key)] = (fast, "")
+    return Kernels(raw, fast, data, compiled=True, source=source, structure=st)
+
+
+def _vm_kernels(model, m0_kg: float, fixed, note: str = "") -> Kernels:
+    """Virtual-machine kernels: the tables at their own length (nothing is compiled)."""
+    st = KernelStructure(model.atmosphere, 0 if fixed is not None else model.wind_table.n,
+                         model.aero_table.n, "" if fixed is None else "fixed")
+    key = ("vm", st, None if fixed is None else id(fixed))
+    if key not in _memo:
+        _memo[key] = _parametric(st, fixed)
+    raw = _memo[key]
+    return Kernels(raw, raw, kernel_inputs(model, m0_kg, st), compiled=False,
+                   source="virtual machine", structure=st, note=note)

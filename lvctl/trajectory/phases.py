@@ -24,7 +24,7 @@ import numpy as np
 
 from lvctl.trajectory.segments import Segment
 
-__all__ = ["Phase", "TIME_NAMES", "build_phases", "rk4_step", "STATE_SCALE_NAMES",
+__all__ = ["Phase", "TIME_NAMES", "build_phases", "rk4", "rk4_step", "STATE_SCALE_NAMES",
            "state_scale", "roll_out", "natural_kick_end"]
 
 TIME_NAMES = ("t_kick_s", "t_kick_end_s", "t_zero_lift_start_s", "t_zero_lift_end_s",
@@ -66,18 +66,20 @@ def state_scale(m0_kg: float) -> np.ndarray:
     return np.array([1e4, 1e5, 1e3, 1.0, m0_kg, 1.0])
 
 
-def rk4_step(model, m0_kg: float) -> ca.Function:
-    """One RK4 step of the scaled state ``z = [h, s, V, gamma, m, theta] / scale``.
+def _scale(m0_kg):
+    """:func:`state_scale` for a number or a CasADi symbol."""
+    if isinstance(m0_kg, ca.MX | ca.SX):
+        return ca.vertcat(1e4, 1e5, 1e3, 1.0, m0_kg, 1.0)
+    return state_scale(m0_kg)
 
-    ``F(z, rate, t0, dt, par) -> z_next`` with ``theta' = rate`` and the model's
-    dynamics (wind composed) for the rest; ``par`` as :meth:`Phase.par`.
+
+def rk4(model, m0_kg, z, rate, t0, dt, par):
+    """The RK4 step of :func:`rk4_step` as an expression of its (symbolic) arguments.
+
+    ``model`` supplies ``rhs(x, theta, prop)``; it is called for the four stages in
+    order (``k1`` to ``k4``).
     """
-    sc = state_scale(m0_kg)
-    z = ca.SX.sym("z", 6)
-    rate = ca.SX.sym("rate")
-    t0 = ca.SX.sym("t0")
-    dt = ca.SX.sym("dt")
-    par = ca.SX.sym("par", 7)
+    sc = _scale(m0_kg)
 
     def f(zz, t):
         x = zz * sc
@@ -90,9 +92,26 @@ def rk4_step(model, m0_kg: float) -> ca.Function:
     k2 = f(z + 0.5 * dt * k1, t0 + 0.5 * dt)
     k3 = f(z + 0.5 * dt * k2, t0 + 0.5 * dt)
     k4 = f(z + dt * k3, t0 + dt)
-    z1 = z + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("ascent_rk4", [z, rate, t0, dt, par], [z1],
-                       ["z", "rate", "t0", "dt", "par"], ["z_next"])
+    return z + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def rk4_step(model, m0_kg, *, inputs=()) -> ca.Function:
+    """One RK4 step of the scaled state ``z = [h, s, V, gamma, m, theta] / scale``.
+
+    ``F(z, rate, t0, dt, par, *inputs) -> z_next`` with ``theta' = rate`` and the model's
+    dynamics (wind composed) for the rest; ``par`` as :meth:`Phase.par`. ``model`` is
+    an :class:`~lvctl.models.ascent.AscentModel` or, with ``inputs`` (MX symbols the
+    model's expressions and ``m0_kg`` depend on), an
+    :class:`~lvctl.models.ascent.AscentFunctions`.
+    """
+    z = ca.MX.sym("z", 6)
+    rate = ca.MX.sym("rate")
+    t0 = ca.MX.sym("t0")
+    dt = ca.MX.sym("dt")
+    par = ca.MX.sym("par", 7)
+    z1 = rk4(model, m0_kg, z, rate, t0, dt, par)
+    names = ["z", "rate", "t0", "dt", "par"] + [f"d{i}" for i in range(len(inputs))]
+    return ca.Function("ascent_rk4", [z, rate, t0, dt, par, *inputs], [z1], names, ["z_next"])
 
 
 def build_phases(segments, times: dict, *, n_intervals: int, fixed: set) -> list[Phase]:
@@ -259,8 +278,8 @@ def natural_kick_end(model, segments, t_kick_s: float, rate_rad_s: float, m0_kg:
 
 
 def _hold(model, x, thrust_N) -> float:
-    r = max(model.planet.radius_m + x[0], 1.0)
-    g = model.planet.mu_m3_s2 / (r * r)
+    r = max(model.radius_m + x[0], 1.0)
+    g = model.mu_m3_s2 / (r * r)
     need = g - (x[2] * math.cos(x[3])) ** 2 / r - x[2] * math.sin(x[3]) / 30.0
     return math.asin(min(max(need * x[4] / max(thrust_N, 1e-9), -0.9), 0.9))
 

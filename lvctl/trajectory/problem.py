@@ -108,7 +108,7 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     z_end = ca.horzcat(*[Z[:, 1:] for Z in Zs])
     W = ca.vertcat(z_start, ca.horzcat(*rate_rows), ca.horzcat(*t0s), ca.horzcat(*dts))
     P = ca.DM(ca.horzcat(*pars))
-    pred = kern.F.map(N)(W, P)
+    pred = kern.map("F", N)(W, P)
     add("defects", ca.vec(pred - z_end), 0.0, 0.0)
     z0 = np.array([0.0, 0.0, 0.0, 0.5 * math.pi, m0_kg, 0.5 * math.pi]) / sc
     add("initial_state", Zs[0][:, 0] - z0, 0.0, 0.0)
@@ -121,7 +121,7 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     n_nodes = Zn.shape[1]
     V = ca.vertcat(Zn, ca.horzcat(*node_t))
     Pn = ca.DM(ca.horzcat(*node_par))
-    Y = kern.Y.map(n_nodes)(V, Pn)
+    Y = kern.map("Y", n_nodes)(V, Pn)
     off = 0
     zl_last = None
     for p, ph in enumerate(phases):
@@ -292,7 +292,7 @@ def _derivative_functions(opti, kern, shoot, nodes) -> dict:
     A, B, *G = (ca.DM(v) for v in consts(x0, p0))
     if constant:
         GF, GY = G
-    JFm, JYm = kern.JF.map(n)(W, P), kern.JY.map(m)(V, Pn)
+    JFm, JYm = kern.map("JF", n)(W, P), kern.map("JY", m)(V, Pn)
     if constant:  # nonzeros = constant sparse matrices times the kernel outputs
         JFs = ca.MX.sym("JF", JFm.sparsity())
         JYs = ca.MX.sym("JY", JYm.sparsity())
@@ -303,10 +303,10 @@ def _derivative_functions(opti, kern, shoot, nodes) -> dict:
                + ca.mtimes(GY, ca.mtimes(_blockdiag(JYm, 7), B)))
     lam_F = ca.reshape(ca.mtimes(GF.T, lam_g), 6, n)
     lam_Y = ca.reshape(ca.mtimes(GY.T, lam_g), 4, m)
-    hess = ca.triu(ca.mtimes(A.T, ca.mtimes(_blockdiag(kern.HF.map(n)(W, P, lam_F), 9), A))
-                   + ca.mtimes(B.T, ca.mtimes(_blockdiag(kern.HY.map(m)(V, Pn, lam_Y), 7), B))
+    hess = ca.triu(ca.mtimes(A.T, ca.mtimes(_blockdiag(kern.map("HF", n)(W, P, lam_F), 9), A))
+                   + ca.mtimes(B.T, ca.mtimes(_blockdiag(kern.map("HY", m)(V, Pn, lam_Y), 7), B))
                    + ca.hessian(lam_f * opti.f + ca.dot(lam_g, g_s), x)[0])
-    g_fast = ca.graph_substitute(g, [pred, Y], [kern.F_c.map(n)(W, P), kern.Y_c.map(m)(V, Pn)])
+    g_fast = g
     jac, hess = ca.graph_substitute([jac, hess], [Fs, Ys], [pred, Y])
     return {"jac_g": ca.Function("nlp_jac_g", [x, p], [g_fast, jac]),
             "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess])}

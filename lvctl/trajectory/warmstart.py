@@ -21,7 +21,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from lvctl.trajectory.phases import rk4_step, state_scale
+from lvctl.trajectory.phases import _scale, rk4_step, state_scale
 
 __all__ = ["RollOut", "interval_functions"]
 
@@ -30,33 +30,34 @@ _PAD = 32  # interval counts are padded to a multiple of this (no-op intervals, 
 _U = ("kick", "zl", "jump", "hold", "drop", "t", "dt", "rate") + tuple(f"par{i}" for i in range(7))
 
 
-def interval_functions(model, m0_kg: float) -> tuple[ca.Function, ca.Function]:
+def interval_functions(model, m0_kg, *, inputs=()) -> tuple[ca.Function, ca.Function]:
     """The guidance laws over one interval as SX functions ``(z[6], u[15]) -> ...``.
 
     ``roll_interval -> (z_next, z_node, rate)``: the laws of :func:`phases.roll_out`
     (kick, zero-lift predictor, altitude hold, mass drop, jump onto zero lift);
     ``kick_interval -> (z_next, alpha_next)``: kick or attitude hold, the angle of attack
-    after the step (:func:`phases.natural_kick_end`). Rows of ``u``: :data:`_U`.
+    after the step (:func:`phases.natural_kick_end`). Rows of ``u``: :data:`_U`. With
+    ``inputs`` (see :func:`lvctl.trajectory.phases.rk4_step`) both take them after ``u``.
     """
-    sc = state_scale(m0_kg)
-    step = rk4_step(model, m0_kg)
-    z = ca.SX.sym("z", 6)
-    u = ca.SX.sym("u", len(_U))
+    sc = _scale(m0_kg)
+    step = rk4_step(model, m0_kg, inputs=inputs)
+    z = ca.MX.sym("z", 6)
+    u = ca.MX.sym("u", len(_U))
     kick, zl, jump, hold, drop, t, dt, rate = (u[i] for i in range(8))
     par = u[8:15]
     z0 = ca.vertcat(z[0:4], z[4] - drop / sc[4], z[5])
     th = ca.if_else(jump > 0, _zl_sx(model, z0 * sc), z0[5])
     z0 = ca.vertcat(z0[0:5], th)
     dts = ca.fmax(dt, 1e-12)
-    x1 = step(z0, 0.0, t, dt, par) * sc
+    x1 = step(z0, 0.0, t, dt, par, *inputs) * sc
     r_zl = (_zl_sx(model, x1) - th) / dts
     thr = par[0] + par[1] * (t - par[2])
     r_hold = (_hold_sx(model, z0 * sc, thr * par[3]) - th) / dts
     r = -kick * rate + ca.if_else(zl > 0, r_zl, 0) + ca.if_else(hold > 0, r_hold, 0)
-    roll = ca.Function("lvk_R", [z, u], [step(z0, r, t, dt, par), z0, r])
+    roll = ca.Function("lvk_R", [z, u, *inputs], [step(z0, r, t, dt, par, *inputs), z0, r])
     zk = ca.vertcat(z[0:4], z[4] - drop / sc[4], z[5])
-    zn = step(zk, -kick * rate, t, dt, par)
-    kick_f = ca.Function("lvk_K", [z, u], [zn, zn[5] - _zl_sx(model, zn * sc)])
+    zn = step(zk, -kick * rate, t, dt, par, *inputs)
+    kick_f = ca.Function("lvk_K", [z, u, *inputs], [zn, zn[5] - _zl_sx(model, zn * sc)])
     return roll, kick_f
 
 
@@ -208,7 +209,7 @@ def _zl_sx(model, x):
 
 
 def _hold_sx(model, x, thrust_N):
-    r = ca.fmax(model.planet.radius_m + x[0], 1.0)
-    g = model.planet.mu_m3_s2 / (r * r)
+    r = ca.fmax(model.radius_m + x[0], 1.0)
+    g = model.mu_m3_s2 / (r * r)
     need = g - (x[2] * ca.cos(x[3])) ** 2 / r - x[2] * ca.sin(x[3]) / 30.0
     return ca.asin(ca.fmin(ca.fmax(need * x[4] / ca.fmax(thrust_N, 1e-9), -0.9), 0.9))

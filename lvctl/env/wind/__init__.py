@@ -6,42 +6,49 @@ component along ``+z`` of REFERENCE.md section 1 is ``wind_m_s * sin(gamma)``
 and ``alpha_w = w / V``. See :mod:`lvctl.env.wind.profile` and ``docs/wind.md``.
 """
 
-from lvctl.env.wind.ensemble import (
-    NormalityCheck,
-    StationarityCheck,
-    WindEnsemble,
-    check_normality,
-    check_stationarity,
-    generate_ensemble,
-    read_ensemble,
-    write_ensemble,
-)
-from lvctl.env.wind.envelope import (
-    ScalarEnvelope,
-    ShearEnvelope,
-    envelope_profile,
-    load_shear_envelope,
-    load_speed_envelope,
-    one_minus_cosine_gust,
-    shear_reversal,
-)
-from lvctl.env.wind.example import example_ensemble, example_vector_profiles
-from lvctl.env.wind.measured import (
-    read_ensemble_dir,
-    read_profile,
-    read_vector_profile,
-    write_profile,
-)
-from lvctl.env.wind.mori import BandStatistics, band_statistics, ellipse_radius, mori_profile
-from lvctl.env.wind.profile import VectorWindProfile, WindProfile, in_plane_from_east_north
-from lvctl.env.wind.spectrum import (
-    SpectrumEstimate,
-    VonKarmanSpectrum,
-    estimate_psd,
-    psd_in_flight_frequency,
-)
-from lvctl.env.wind.split import RawinsondeResponse, SplitProfile, split_ensemble, split_profile
-from lvctl.env.wind.trajectory import WindAlongTrajectory, wind_angle_of_attack
+from lvctl._lazy import lazy_exports
+
+_EXPORTS = {
+    "NormalityCheck": "ensemble",
+    "StationarityCheck": "ensemble",
+    "WindEnsemble": "ensemble",
+    "check_normality": "ensemble",
+    "check_stationarity": "ensemble",
+    "generate_ensemble": "ensemble",
+    "read_ensemble": "ensemble",
+    "write_ensemble": "ensemble",
+    "ScalarEnvelope": "envelope",
+    "ShearEnvelope": "envelope",
+    "envelope_profile": "envelope",
+    "load_shear_envelope": "envelope",
+    "load_speed_envelope": "envelope",
+    "one_minus_cosine_gust": "envelope",
+    "shear_reversal": "envelope",
+    "example_ensemble": "example",
+    "example_vector_profiles": "example",
+    "read_ensemble_dir": "measured",
+    "read_profile": "measured",
+    "read_vector_profile": "measured",
+    "write_profile": "measured",
+    "BandStatistics": "mori",
+    "band_statistics": "mori",
+    "ellipse_radius": "mori",
+    "mori_profile": "mori",
+    "VectorWindProfile": "profile",
+    "WindProfile": "profile",
+    "in_plane_from_east_north": "profile",
+    "SpectrumEstimate": "spectrum",
+    "VonKarmanSpectrum": "spectrum",
+    "estimate_psd": "spectrum",
+    "psd_in_flight_frequency": "spectrum",
+    "RawinsondeResponse": "split",
+    "SplitProfile": "split",
+    "split_ensemble": "split",
+    "split_profile": "split",
+    "WindAlongTrajectory": "trajectory",
+    "wind_angle_of_attack": "trajectory",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "WindProfile",
