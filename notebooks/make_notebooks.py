@@ -46,6 +46,17 @@ NOTEBOOKS = {
         ("code", "sim = simulate_ascent(v, sol.program, wind=wind)\n"
                  "print('scipy flight of the step program, burnout altitude and speed:',\n"
                  "      sim.final[0], sim.final[2])"),
+        ("md", "A wind the optimiser has never seen compiles nothing: the compiled kernels "
+               "take the vehicle's numbers and the wind table as run-time inputs, so one "
+               "library (built once per machine) serves them all. `stats['kernels']` says "
+               "where they came from."),
+        ("code", "import time\n"
+                 "alt = np.linspace(0.0, 28000.0, 281)\n"
+                 "jet = (alt, -30.0 * np.exp(-((alt - 11000.0) / 4000.0) ** 2))\n"
+                 "t0 = time.perf_counter()\n"
+                 "sol2 = optimise_ascent(v, wind=jet, options=AscentOptions(n_intervals=60))\n"
+                 "print(sol2.stats['kernels'], f'{time.perf_counter() - t0:.2f} s',\n"
+                 "      sol2.final['mass_kg'] - sol.final['mass_kg'], 'kg more than the mean wind')"),
     ],
     "03_gains_and_filters": [
         ("md", "# Autopilot gains and bending filters\n\nDesign the drift-minimum gain "

@@ -22,6 +22,7 @@ from lvctl.models.ascent import ascent_model
 from lvctl.models.interp import smooth_table
 from lvctl.models.tables import hermite_table
 from lvctl.trajectory import AscentOptions, optimise_ascent
+from lvctl.trajectory import kernel_cache as C
 from lvctl.trajectory import kernels as K
 from lvctl.vehicle import load_vehicle
 
@@ -94,11 +95,11 @@ def test_new_wind_on_known_structure_never_compiles_and_matches_vm():
     alt, w = _jet(281, seed=3)
     kern = K.shooting_kernels(ascent_model(veh), veh.liftoff_mass_kg)  # the session library
     assert kern.compiled
-    libs = sorted(K.cache_dir().glob("lvk_*.so"))
+    libs = sorted(C.cache_dir().glob("lvk_*.so"))
     opts = dict(n_intervals=60)
     sol_c = optimise_ascent(veh, wind=(alt, w), options=AscentOptions(**opts))
     assert sol_c.stats["kernels"] in ("memory", "cache"), "a new wind loads, never compiles"
-    assert sorted(K.cache_dir().glob("lvk_*.so")) == libs, "nothing new in the cache"
+    assert sorted(C.cache_dir().glob("lvk_*.so")) == libs, "nothing new in the cache"
     sol_v = optimise_ascent(veh, wind=(alt, w),
                             options=AscentOptions(compile_kernels=False, **opts))
     assert sol_v.stats["kernels"] == "virtual machine"
@@ -112,29 +113,29 @@ def test_new_wind_on_known_structure_never_compiles_and_matches_vm():
 def test_checksum_mismatch_is_not_loaded(tmp_path):
     veh = load_vehicle("h1_class")
     K.shooting_kernels(ascent_model(veh), veh.liftoff_mass_kg)
-    lib = next(K.cache_dir().glob("lvk_*.so"))
+    lib = next(C.cache_dir().glob("lvk_*.so"))
     copy = tmp_path / lib.name
     shutil.copy(lib, copy)
     shutil.copy(lib.with_suffix(".sha256"), copy.with_suffix(".sha256"))
-    assert K._load(copy) is not None, "an intact copy loads"
+    assert C.load_library(copy, K._NAMES) is not None, "an intact copy loads"
     with open(copy, "r+b") as fh:  # one byte changed after the checksum was recorded
         fh.seek(100)
         b = fh.read(1)
         fh.seek(100)
         fh.write(bytes([b[0] ^ 0xFF]))
-    assert K._load(copy) is None, "a changed library is refused"
+    assert C.load_library(copy, K._NAMES) is None, "a changed library is refused"
     copy.with_suffix(".sha256").unlink()
-    assert K._load(copy) is None, "a library without its checksum is refused"
+    assert C.load_library(copy, K._NAMES) is None, "a library without its checksum is refused"
 
 
 def test_folder_writable_by_others_is_refused(tmp_path):
     folder = tmp_path / "cache"
     folder.mkdir(mode=0o700)
-    assert K._safe_folder(folder) == ""
+    assert C.folder_problem(folder) == ""
     folder.chmod(0o777)
-    assert "writable by others" in K._safe_folder(folder)
+    assert "writable by others" in C.folder_problem(folder)
     folder.chmod(stat.S_IRWXU | stat.S_IWGRP)
-    assert "writable by others" in K._safe_folder(folder)
+    assert "writable by others" in C.folder_problem(folder)
 
 
 def test_safe_cache_refusal_runs_in_vm_with_a_note(tmp_path, monkeypatch, capsys):
@@ -156,7 +157,7 @@ def test_compile_past_the_time_limit_leaves_nothing(tmp_path, monkeypatch):
     folder.mkdir(mode=0o700)
     monkeypatch.setenv("LVCTL_COMPILE_TIMEOUT_S", "0.3")
     st = K.KernelStructure("bspline", 512, 64)
-    lib, why = K._compile(K._parametric(st), st.key(), folder)
+    lib, why = C.compile_library(K._parametric(st), st.key(), folder)
     assert lib is None and "LVCTL_COMPILE_TIMEOUT_S" in why
     assert list(folder.iterdir()) == [], "a stopped compile leaves nothing"
 
@@ -167,7 +168,7 @@ def test_generated_code_over_the_size_limit_is_abandoned(tmp_path, monkeypatch):
     monkeypatch.setenv("LVCTL_KERNEL_MAX_C_BYTES", "1000")
     monkeypatch.setenv("CC", sys.executable)  # never run: the size check comes first
     st = K.KernelStructure("bspline", 512, 64)
-    lib, why = K._compile(K._parametric(st), st.key(), folder)
+    lib, why = C.compile_library(K._parametric(st), st.key(), folder)
     assert lib is None and "LVCTL_KERNEL_MAX_C_BYTES" in why
     assert list(folder.iterdir()) == []
 

@@ -1,4 +1,4 @@
-"""Piecewise-cubic tables whose numbers are run-time inputs of a CasADi function.
+"""Piecewise-cubic tables whose numbers are run-time inputs of CasADi functions.
 
 :func:`lvctl.models.interp.smooth_table` writes a table into the expression graph: one
 ``if_else`` piece per interval, the coefficients as constants. Generated as C, that
@@ -6,23 +6,24 @@ code grows with the table (a 281-point wind made 12.9 MB of C) and changes with 
 number, so every new wind or vehicle compiled again. A :class:`HermiteTable` holds
 the same piecewise cubic in Hermite form (values ``y_j`` and slopes ``d_j`` at the
 breakpoints, exactly the piecewise cubic of :func:`~lvctl.models.interp.table_ppoly`)
-and :func:`table_evaluator` evaluates it from *inputs*: the breakpoints, the Hermite
+and :func:`hermite_eval` evaluates it from *inputs*: the breakpoints, the Hermite
 data and the table's ends, padded to a fixed capacity. The evaluator's code does not
 depend on the numbers nor on the table's length (up to its capacity): finding the
-interval is a binary search (``casadi.interpolant`` with a parametric grid), reading
-its data an exact lookup on the index grid, and the cubic is ``h00 y_j + h10 h d_j +
-h01 y_j+1 + h11 h d_j+1`` in ``t = (x - x_j) / h``.
+interval is a bisection by parametric indexing (``grid[j]`` with a symbolic ``j``, read
+in place by generated code; :func:`hermite_locate`), and the cubic of that interval is
+``h00 y_j + h10 h d_j + h01 y_j+1 + h11 h d_j+1`` in ``t = (x - x_j) / h``
+(:func:`hermite_local`, SX or MX).
 
-Derivatives are those of the active piece (the interval index is a ``floor``, whose
-derivative is zero), so the gradient and Hessian agree with :func:`smooth_table` to
-rounding.
+Derivatives are those of the active piece (the interval index is built from
+comparisons and ``floor``, whose derivatives are zero), so the gradient and Hessian
+agree with :func:`smooth_table` to rounding (tested to 1e-12).
 
 References
 ----------
 de Boor, C., *A Practical Guide to Splines* (2001), ch. IV (piecewise cubic Hermite
 interpolation). Fritsch, F. N. and Carlson, R. E. (1980), SIAM J. Numer. Anal. 17,
 238-246 (pchip). Andersson, J. A. E. et al. (2019), "CasADi", Math. Prog. Comp. 11,
-1-36 (parametric interpolants).
+1-36 (parametric indexing, code generation).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from lvctl.errors import InputError
 from lvctl.models.interp import table_ppoly
 
 __all__ = ["HermiteTable", "hermite_table", "hermite_eval", "hermite_locate", "hermite_local",
-           "local_size", "capacity_for"]
+           "capacity_for"]
 
 _MIN_CAPACITY = 64
 _EXTRAPOLATE = ("constant", "linear")
@@ -142,11 +143,6 @@ def hermite_table(name: str, x, y, *, method: str = "pchip", bc: str = "not-a-kn
     # the last breakpoint: value and slope from the left piece (the PPoly evaluates the
     # right end by its last piece already)
     return HermiteTable(name=name, x=xs, y=vals, d=slopes, extrapolate=extrapolate)
-
-
-def local_size(k: int) -> int:
-    """Length of the local data of one evaluation (:func:`hermite_locate`)."""
-    return 4 + 4 * k
 
 
 def hermite_locate(x, grid, data, ends, *, k: int = 1):

@@ -35,14 +35,9 @@ Math. Prog. Comp. 11, 1-36 (code generation).
 
 from __future__ import annotations
 
+import functools
 import hashlib
-import os
-import shutil
-import signal
-import stat
-import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -52,6 +47,13 @@ import numpy as np
 
 from lvctl.models.ascent import CONSTANT_NAMES, AscentFunctions
 from lvctl.models.tables import capacity_for, hermite_locate, hermite_local
+from lvctl.trajectory.kernel_cache import (
+    cache_dir,
+    compile_library,
+    folder_problem,
+    load_library,
+)
+from lvctl.trajectory.kernel_cache import note as note_
 from lvctl.trajectory.phases import _scale, rk4
 from lvctl.trajectory.warmstart import interval_functions
 
@@ -63,8 +65,6 @@ _NAMES = ("F", "Y", "R", "K", "JF", "HF", "JY", "HY")
 _OWN_INPUTS = {"F": 2, "Y": 2, "R": 2, "K": 2, "JF": 2, "HF": 3, "JY": 2, "HY": 3}
 _WIND_CAPACITY = 512
 _AERO_CAPACITY = 64
-_MAX_C_BYTES = 8_000_000
-_TIMEOUT_S = 120.0
 _memo: dict = {}
 
 
@@ -90,10 +90,24 @@ class KernelStructure:
     wind_key: str = ""
 
     def key(self) -> str:
-        """Cache key: the structure, the kernel version and the CasADi version."""
-        text = f"{ca.__version__}|{_VERSION}|{self.atmosphere}|{self.wind_capacity}|" \
-               f"{self.aero_capacity}|{self.wind_key}"
+        """Cache key: the structure, the CasADi version and the kernels' source code.
+
+        The source of the modules that define the kernels is part of the key, so a
+        library built by another version of lvctl is never loaded.
+        """
+        text = f"{ca.__version__}|{_VERSION}|{_source_digest()}|{self.atmosphere}|" \
+               f"{self.wind_capacity}|{self.aero_capacity}|{self.wind_key}"
         return hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
+@functools.lru_cache(maxsize=1)
+def _source_digest() -> str:
+    """SHA-256 of the source of every module the kernels' definition depends on."""
+    h = hashlib.sha256()
+    for name in ("lvctl.models.ascent_core", "lvctl.models.tables", "lvctl.trajectory.phases",
+                 "lvctl.trajectory.warmstart", __name__):  # all imported by this module
+        h.update(Path(sys.modules[name].__file__).read_bytes())
+    return h.hexdigest()
 
 
 def kernel_structure(model) -> KernelStructure:
@@ -269,8 +283,9 @@ class Kernels:
         Why the kernels run in the virtual machine although compiling was asked ("").
     """
 
-    def __init__(self, raw: dict, fast: dict, data: tuple, *, compiled: bool, source: str,
+    def __init__(self, raw, fast: dict, data: tuple, *, compiled: bool, source: str,
                  structure: KernelStructure, note: str = ""):
+        self._raw = raw  # dict, or a callable building it (the graphs are built on demand)
         self._fast = fast
         self._data = data
         self._maps: dict = {}
@@ -278,12 +293,25 @@ class Kernels:
         self.source = source
         self.structure = structure
         self.note = note
-        self.F = _bind(raw["F"], 2, data)
-        self.Y = _bind(raw["Y"], 2, data)
         for name in ("JF", "HF", "JY", "HY"):
             setattr(self, name, _bind(fast[name], _OWN_INPUTS[name], data))
         for name in ("F", "Y", "R", "K"):
             setattr(self, name + "_c", _bind(fast[name], 2, data, f"lvk_{name}_c"))
+
+    @functools.cached_property
+    def F(self) -> ca.Function:  # noqa: N802 - the kernel's name
+        """The step as a CasADi graph (differentiable by CasADi's AD)."""
+        return _bind(self._graphs()["F"], 2, self._data)
+
+    @functools.cached_property
+    def Y(self) -> ca.Function:  # noqa: N802 - the kernel's name
+        """The node outputs as a CasADi graph (differentiable by CasADi's AD)."""
+        return _bind(self._graphs()["Y"], 2, self._data)
+
+    def _graphs(self) -> dict:
+        if callable(self._raw):
+            self._raw = self._raw()
+        return self._raw
 
     def map(self, name: str, n: int) -> ca.Function:
         """Kernel ``name`` (``"F"``, ``"Y"``, ``"JF"``, ...) over ``n`` columns.
@@ -295,153 +323,12 @@ class Kernels:
         if key not in self._maps:
             f = self._fast[name]
             k = _OWN_INPUTS[name]
-            mapped = f.map(f"{f.name()}_map{n}", "serial", n,
-                           list(range(k, f.n_in())), [])
-            self._maps[key] = _bind(mapped, k, self._data)
+            mkey = ("map", id(f), name, n)  # the mapped function serves every model
+            if mkey not in _memo:
+                _memo[mkey] = (f, f.map(f"{f.name()}_map{n}", "serial", n,
+                                        list(range(k, f.n_in())), []))
+            self._maps[key] = _bind(_memo[mkey][1], k, self._data)
         return self._maps[key]
-
-
-def cache_dir() -> Path:
-    """Directory of the compiled kernel libraries (``$LVCTL_CACHE_DIR`` or ``~/.cache``)."""
-    env = os.environ.get("LVCTL_CACHE_DIR")
-    return Path(env) if env else Path.home() / ".cache" / "lvctl" / "kernels"
-
-
-def _note(text: str) -> None:
-    print(f"lvctl: note: {text}", file=sys.stderr, flush=True)
-
-
-def _env_float(name: str, default: float) -> float:
-    try:
-        return float(os.environ.get(name, default))
-    except ValueError:
-        return default
-
-
-def _safe_folder(folder: Path) -> str:
-    """Why ``folder`` must not hold loadable libraries ("" when it is fine)."""
-    try:
-        st = folder.stat()
-    except OSError as exc:
-        return f"cannot read {folder} ({exc.strerror})"
-    if hasattr(os, "getuid") and st.st_uid != os.getuid():
-        return f"{folder} belongs to another user"
-    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
-        return f"{folder} is writable by others (mode {stat.S_IMODE(st.st_mode):o})"
-    return ""
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".tmp_", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _run(cmd: list[str], deadline: float) -> bool:
-    """Run a compiler command until ``deadline`` (monotonic); kill it past that."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-    try:
-        return proc.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
-    except BaseException:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except OSError:
-            pass
-        proc.wait()
-        raise
-
-
-def _compile(funcs: dict, key: str, folder: Path) -> tuple[Path | None, str]:
-    """Generate C for the kernels and compile them; ``(library, "")`` or ``(None, why)``."""
-    cc = shutil.which(os.environ.get("CC", "cc"))
-    if cc is None:
-        return None, "no C compiler found"
-    lib = folder / f"lvk_{key}.so"
-    max_bytes = _env_float("LVCTL_KERNEL_MAX_C_BYTES", _MAX_C_BYTES)
-    deadline = time.monotonic() + _env_float("LVCTL_COMPILE_TIMEOUT_S", _TIMEOUT_S)
-    try:
-        with tempfile.TemporaryDirectory(prefix=".build_", dir=folder) as tmp:
-            groups = (("HF",), ("F", "JF", "Y", "JY", "HY", "R", "K"))
-            srcs = []
-            for gi, names in enumerate(groups):
-                src = Path(tmp) / f"k{gi}.c"
-                cg = ca.CodeGenerator(src.name, {"with_header": False})
-                for n in names:
-                    cg.add(funcs[n])
-                    if n in ("F", "Y"):  # reverse mode: CasADi's gradient of the Lagrangian
-                        cg.add(funcs[n].reverse(1))
-                cg.generate(tmp + os.sep)
-                srcs.append(src)
-            size = sum(s.stat().st_size for s in srcs)
-            if size > max_bytes:
-                return None, f"generated code of {size / 1e6:.1f} MB is over the limit " \
-                             f"of {max_bytes / 1e6:.1f} MB (LVCTL_KERNEL_MAX_C_BYTES)"
-            procs = [subprocess.Popen([cc, "-O1", "-fPIC", "-c", str(s), "-o",
-                                       str(s.with_suffix(".o"))],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                      start_new_session=True) for s in srcs]
-            try:
-                ok = True
-                for p in procs:
-                    ok &= p.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
-            except subprocess.TimeoutExpired:
-                ok = None
-            finally:
-                for p in procs:
-                    if p.poll() is None:
-                        try:
-                            os.killpg(p.pid, signal.SIGKILL)
-                        except OSError:
-                            pass
-                        p.wait()
-            if ok is None:
-                return None, "the C compiler ran past LVCTL_COMPILE_TIMEOUT_S"
-            if not ok:
-                return None, "the C compiler failed"
-            out = Path(tmp) / "lib.so"
-            try:
-                if not _run([cc, "-shared", "-o", str(out), *(str(s.with_suffix(".o"))
-                                                              for s in srcs), "-lm"],
-                            deadline):
-                    return None, "linking the kernels failed"
-            except subprocess.TimeoutExpired:
-                return None, "the linker ran past LVCTL_COMPILE_TIMEOUT_S"
-            digest = _sha256(out)
-            os.replace(out, lib)  # atomic: a concurrent run sees the whole library or none
-            _write_atomic(lib.with_suffix(".sha256"), digest.encode())
-    except OSError as exc:
-        return None, f"cannot build in {folder} ({exc.strerror or exc})"
-    return lib, ""
-
-
-def _load(lib: Path) -> dict | None:
-    """The compiled kernels of ``lib`` if its recorded checksum matches, else None."""
-    try:
-        want = lib.with_suffix(".sha256").read_text().strip()
-    except OSError:
-        return None
-    if _sha256(lib) != want:
-        return None
-    try:
-        return {n: ca.external(f"lvk_{n}", str(lib)) for n in _NAMES}
-    except RuntimeError:
-        return None
 
 
 def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
@@ -465,9 +352,12 @@ def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
         return _vm_kernels(model, m0_kg, fixed)
     data = kernel_inputs(model, m0_kg, st)
     key = st.key()
-    if ("raw", key) not in _memo:
-        _memo[("raw", key)] = _parametric(st, fixed)
-    raw = _memo[("raw", key)]
+
+    def raw():
+        if ("raw", key) not in _memo:
+            _memo[("raw", key)] = _parametric(st, fixed)
+        return _memo[("raw", key)]
+
     if ("lib", key) in _memo:
         fast, note = _memo[("lib", key)]
         if fast is None:
@@ -481,24 +371,24 @@ def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
     except OSError as exc:
         note = f"cannot create the kernel cache {folder} ({exc.strerror})"
     if not note:
-        note = _safe_folder(folder)
+        note = folder_problem(folder)
     if not note:
         if lib.exists():
-            fast = _load(lib)
+            fast = load_library(lib, _NAMES)
         if fast is None:
             t0 = time.perf_counter()
-            _note(f"compiling the optimiser kernels once into {folder} (about 20 s; "
+            note_(f"compiling the optimiser kernels once into {folder} (about 20 s; "
                   "later runs load them)")
-            built, note = _compile(raw, key, folder)
+            built, note = compile_library(raw(), key, folder)
             source = "compiled"
             if built is not None:
-                fast = _load(built)
+                fast = load_library(built, _NAMES)
                 if fast is None:
                     note = "the compiled library did not load"
             if fast is not None:
-                _note(f"kernels compiled in {time.perf_counter() - t0:.1f} s")
+                note_(f"kernels compiled in {time.perf_counter() - t0:.1f} s")
     if fast is None:
-        _note(f"{note}: the optimiser kernels run in CasADi's virtual machine (same "
+        note_(f"{note}: the optimiser kernels run in CasADi's virtual machine (same "
               "results, slower)")
         _memo[("lib", key)] = (None, note)
         return _vm_kernels(model, m0_kg, fixed, note)
