@@ -33,7 +33,7 @@ from lvctl import examples
 from lvctl.env.wind import VonKarmanSpectrum, example_ensemble, generate_ensemble
 from lvctl.filters import low_pass_1, sleeper_lag_filter
 from lvctl.loads import load_model, simulate_batch, sleeper_autopilot
-from lvctl.stability.loops import FilterSet
+from lvctl.signoff.vehicle_loops import FilterSet
 
 N_PROFILES = 1000
 OUTPUTS = ["alpha", "beta", "q_alpha", "M_sta120", "M_sta231"]

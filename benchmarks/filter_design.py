@@ -19,8 +19,8 @@ import time
 import control
 import numpy as np
 
-from lvctl.filters.optimise import low_pass_notch_template, optimise_filter
-from lvctl.filters.synthetic import synthetic_design_loops
+from lvctl.design.filter_search import low_pass_notch_template, optimise_filter
+from lvctl.design.synthetic import synthetic_design_loops
 
 
 def main() -> dict:

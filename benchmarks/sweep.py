@@ -18,7 +18,7 @@ import control
 import numpy as np
 
 from lvctl.filters import cascade, low_pass_2, notch
-from lvctl.filters.synthetic import SyntheticVehicle, synthetic_family, synthetic_loop
+from lvctl.design.synthetic import SyntheticVehicle, synthetic_family, synthetic_loop
 from lvctl.stability import freqresp as fr
 
 N_SLICES = 150

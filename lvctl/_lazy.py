@@ -41,7 +41,8 @@ def lazy_exports(package: str, exports: dict[str, str]):
     package : str
         The package's ``__name__``.
     exports : dict of str to str
-        Public name -> sub-module (relative to ``package``) that defines it.
+        Public name -> module that defines it: a sub-module of ``package`` (relative
+        name) or an earlier layer (absolute ``lvctl.`` name).
 
     Returns
     -------
@@ -54,7 +55,8 @@ def lazy_exports(package: str, exports: dict[str, str]):
             mod = exports[name]
         except KeyError:
             raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
-        value = getattr(importlib.import_module(f"{package}.{mod}"), name)
+        target = mod if mod.startswith("lvctl.") else f"{package}.{mod}"
+        value = getattr(importlib.import_module(target), name)
         globals_ = importlib.import_module(package).__dict__
         globals_[name] = value
         return value

@@ -89,8 +89,8 @@ NOTEBOOKS = {
                "at a few slices, a Nyquist plot coloured by flight "
                "time, and a (tiny) co-design search."),
         ("code", "import numpy as np\nfrom lvctl import examples\n"
-                 "from lvctl.filters.io import read_filter\n"
-                 "from lvctl.stability.signoff_run import vehicle_signoff\n"
+                 "from lvctl.design.filter_file import read_filter\n"
+                 "from lvctl.signoff.run import vehicle_signoff\n"
                  "v = examples.load('saturn_v_class')\n"
                  "t = np.linspace(2, 150, 40)\n"
                  "ff = read_filter(examples.path('saturn_v_class').with_name('saturn_v_filter_blended.toml'))\n"
@@ -108,8 +108,8 @@ NOTEBOOKS = {
                  "                     t_s=loops.t_s)"),
         ("code", "# co-design: schedule targets and forward filter searched together (a few\n"
                  "# evaluations here; lvctl codesign runs the real search)\n"
-                 "from lvctl.stability.signoff_codesign import CodesignSpace, codesign\n"
-                 "from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, saturn_template\n"
+                 "from lvctl.design.codesign import CodesignSpace, codesign\n"
+                 "from lvctl.design.templates import DEFAULT_DISPERSIONS, saturn_template\n"
                  "space = CodesignSpace(knots_t_s=(1.0, 75.0, 150.0))\n"
                  "r = codesign(v, [30.0, 75.0, 120.0], template=saturn_template(second_lead=True),\n"
                  "             space=space, dispersions=DEFAULT_DISPERSIONS[:1], maxiter=2, popsize=2)\n"

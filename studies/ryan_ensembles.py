@@ -78,7 +78,7 @@ def _model(vehicle, g2_ratio: float, *, dt_s: float):
     from lvctl.autopilot import Gains
     from lvctl.filters import low_pass_1, sleeper_lag_filter
     from lvctl.loads import load_model
-    from lvctl.stability.loops import FilterSet
+    from lvctl.signoff.vehicle_loops import FilterSet
 
     t = np.arange(0.0, 152.0)
     a0 = 0.501 - 0.002014 * t

@@ -13,7 +13,7 @@ This study signs off, on every slice x dispersion and the guidance loop:
 * the design for baffled tanks (``saturn_v_filter_baffled.toml``, co-designed with
   ``--slosh-damping 0.02``) at 0.02, and at Sleeper's 0.005;
 * the least damping at which the baffled design passes
-  (:func:`lvctl.stability.signoff_slosh.slosh_damping_requirement`).
+  (:func:`lvctl.signoff.slosh.slosh_damping_requirement`).
 
 With ``sweep=True`` it also reruns the co-design at several damping ratios (minutes).
 
@@ -39,8 +39,8 @@ SLEEPER_DAMPING = 0.005  # Sleeper (1966), p. 17: viscous-damping ratios of 0.00
 
 
 def _signoff(v, ff, t, damping, dispersions):
-    from lvctl.stability.signoff_guidance import DriftGuidance
-    from lvctl.stability.signoff_run import vehicle_signoff
+    from lvctl.signoff.guidance import DriftGuidance
+    from lvctl.signoff.run import vehicle_signoff
     from lvctl.vehicle import with_slosh_damping
 
     sched = ff.schedule.design(v, np.linspace(1.0, 150.45, 150))
@@ -86,9 +86,9 @@ def main(*, show: bool = False, n_slices: int = 50, dispersions: bool = True,
         ``requirement`` (SloshDampingRequirement), ``sweep`` (damping -> worst slack).
     """
     from lvctl import examples
-    from lvctl.filters.io import read_filter
-    from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS
-    from lvctl.stability.signoff_slosh import slosh_damping_requirement
+    from lvctl.design.filter_file import read_filter
+    from lvctl.design.templates import DEFAULT_DISPERSIONS
+    from lvctl.signoff.slosh import slosh_damping_requirement
 
     v = examples.load("saturn_v_class")
     assert v.slosh[0].damping[0] == SLEEPER_DAMPING, "bundled data is Sleeper's"
@@ -106,7 +106,7 @@ def main(*, show: bool = False, n_slices: int = 50, dispersions: bool = True,
     _line("for baffled tanks", zb, so_b)
     _, so_bs = _signoff(v, ff_b, t, SLEEPER_DAMPING, disp)
     _line("for baffled tanks, Sleeper's damping", SLEEPER_DAMPING, so_bs)
-    from lvctl.stability.signoff_guidance import DriftGuidance
+    from lvctl.signoff.guidance import DriftGuidance
 
     req = slosh_damping_requirement(
         v, sched_b, t, lower=SLEEPER_DAMPING, upper=zb, rtol=requirement_rtol,
@@ -131,8 +131,8 @@ def main(*, show: bool = False, n_slices: int = 50, dispersions: bool = True,
 def _sweep(v, ff, t, dampings=(0.005, 0.01, 0.015, 0.02)):
     """Co-design at each damping from the Sleeper design (best worst slack found)."""
     from lvctl.cli.cmd_codesign import _start_point
-    from lvctl.stability.signoff_codesign import CodesignSpace, codesign
-    from lvctl.stability.signoff_design import saturn_template
+    from lvctl.design.codesign import CodesignSpace, codesign
+    from lvctl.design.templates import saturn_template
     from lvctl.vehicle import with_slosh_damping
 
     tpl = saturn_template(second_lead=True)

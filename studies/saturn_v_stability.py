@@ -75,9 +75,9 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
     from lvctl import examples
     from lvctl.autopilot import design_schedule, rigid_coefficients
     from lvctl.filters import digital_accuracy, sleeper_lag_filter
-    from lvctl.filters.io import read_filter
-    from lvctl.stability.signoff_guidance import DriftGuidance
-    from lvctl.stability.signoff_run import guidance_failures, vehicle_signoff
+    from lvctl.design.filter_file import read_filter
+    from lvctl.signoff.guidance import DriftGuidance
+    from lvctl.signoff.run import guidance_failures, vehicle_signoff
 
     v = examples.load("saturn_v_class")
     if slosh_damping is not None:

@@ -102,7 +102,7 @@ def main(*, show: bool = False, dt_s: float = 0.01, nonlinear: bool = True) -> d
     out = {"rows": rows, "rank": order.tolist()}
     if nonlinear:
         from lvctl.models import simulate_flex
-        from lvctl.stability.loops import controller_matrices
+        from lvctl.signoff.vehicle_loops import controller_matrices
 
         g = np.array([[0.501 - 0.002014 * 70, 1.039 - 0.00449 * 70, 0.0, 0.0]])
         Ak, Bk, Ck, Dk = controller_matrices(g, filters)

@@ -7,7 +7,7 @@ from lvctl import examples
 from lvctl.autopilot import GainSchedule, design_schedule, rigid_coefficients
 from lvctl.cli.main import main as cli
 from lvctl.errors import InputError
-from lvctl.filters.io import FilterFile, ScheduleTargets, read_filter, write_filter
+from lvctl.design.filter_file import FilterFile, ScheduleTargets, read_filter, write_filter
 
 
 def test_codesign_writes_a_filter_with_its_schedule_and_the_schedule(tmp_path, capsys):

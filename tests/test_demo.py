@@ -21,3 +21,19 @@ def test_demo_writes_every_product(tmp_path, capsys):
     from lvctl.autopilot import GainSchedule
 
     assert len(GainSchedule.from_csv(out / "autopilot" / "gains.csv").t_s) == 40
+
+
+def test_demo_exits_1_and_names_the_failed_requirement(tmp_path, capsys, monkeypatch):
+    # the demo's exit code follows its steps' requirement checks (test above: all met)
+    import lvctl.cli._demo as demo
+    from lvctl.cli._demo.common import StepResult
+
+    def fake(out, *, vehicle, fast):
+        return [StepResult(name="Pitch program", lines=(), summary=(("ok", "yes"),)),
+                StepResult(name="Stability", lines=(), ok=False,
+                           summary=(("requirements met", "NO (see report)"),))]
+
+    monkeypatch.setattr(demo, "run_demo", fake)
+    assert cli(["demo", "--out", str(tmp_path / "d")]) == 1
+    err = capsys.readouterr().err
+    assert "'Stability'" in err and "requirements met: NO" in err and "Pitch" not in err

@@ -4,8 +4,9 @@ import pytest
 from scipy.optimize import brentq
 
 from lvctl.errors import InputError
-from lvctl.filters import FrozenLoop, bilinear, low_pass_notch_template, optimise_filter
-from lvctl.filters.synthetic import synthetic_design_loops
+from lvctl.filters import bilinear
+from lvctl.design.filter_search import FrozenLoop, low_pass_notch_template, optimise_filter
+from lvctl.design.synthetic import synthetic_design_loops
 from lvctl.plot.filters import filter_bode_figure, filter_design_figure
 
 
@@ -77,8 +78,9 @@ def test_input_checks():
 
 
 def test_loop_at_actuator_matches_synthetic_loop_and_channel_filter():
-    from lvctl.filters import loop_at_actuator, ryan_rate_gyro_filter
-    from lvctl.filters.synthetic import SyntheticVehicle, synthetic_loop, synthetic_plant
+    from lvctl.filters import ryan_rate_gyro_filter
+    from lvctl.stability.filtered import loop_at_actuator
+    from lvctl.design.synthetic import SyntheticVehicle, synthetic_loop, synthetic_plant
     from lvctl.stability.freqresp import freqresp_systems
 
     v = SyntheticVehicle()
@@ -101,7 +103,7 @@ def test_loop_at_actuator_matches_synthetic_loop_and_channel_filter():
 
 def test_template_builds_the_stated_cascade():
     from lvctl.filters import cascade, lead_lag, low_pass_1, low_pass_2, notch
-    from lvctl.filters.loops import filter_response
+    from lvctl.stability.filtered import filter_response
 
     tpl = low_pass_notch_template(notch_hz=[(2.0, 6.0)], lead_deg=(-30.0, 45.0),
                                   lag_hz=(0.1, 2.0))

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from lvctl.errors import InputError
-from lvctl.filters.requirements import ModeWindow, Requirements, evaluate_margins
-from lvctl.filters.synthetic import SyntheticVehicle, synthetic_loop
+from lvctl.signoff.requirements import ModeWindow, Requirements, evaluate_margins
+from lvctl.design.synthetic import SyntheticVehicle, synthetic_loop
 from lvctl.stability.freqresp import freqresp_systems
 
 RIGID = SyntheticVehicle(bending_hz=(), bending_damping=(), bending_gain=(), attitude_slope=(),

@@ -4,12 +4,12 @@ import pytest
 
 from lvctl.errors import InputError
 from lvctl.filters import cascade, low_pass_2, notch
-from lvctl.filters.synthetic import SyntheticVehicle, synthetic_family, synthetic_loop
+from lvctl.design.synthetic import SyntheticVehicle, synthetic_family, synthetic_loop
 from lvctl.stability.freqresp import freqresp_batch, freqresp_systems
 
 
 def synthetic_loop_reference(v, f_hz):
-    """Closed form of lvctl.filters.synthetic's loop by scalar substitution (independent)."""
+    """Closed form of lvctl.design.synthetic's loop by scalar substitution (independent)."""
     s = 2j * np.pi * np.asarray(f_hz, dtype=float)
     w2 = lambda f: (2 * np.pi * f) ** 2  # noqa: E731
     kr, wa = 1 / v.actuator_lag_s, 2 * np.pi * v.actuator_hz

@@ -1,4 +1,4 @@
-"""Tests of lvctl.models.interp: smooth CasADi table interpolants."""
+"""Tests of lvctl.core.interp: smooth CasADi table interpolants."""
 
 import casadi as ca
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 from scipy.optimize import brentq
 
 from lvctl.errors import InputError
-from lvctl.models.interp import evaluate_table, smooth_table, table_ppoly
+from lvctl.core.interp import evaluate_table, smooth_table, table_ppoly
 
 # A Mach table shaped like a launch vehicle's C_N_alpha (per rad): flat subsonic,
 # transonic peak near M = 1.1, decay supersonic. Plausible values, not from a paper;

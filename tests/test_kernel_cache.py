@@ -19,8 +19,8 @@ import pytest
 
 from lvctl.io import write_table
 from lvctl.models.ascent import ascent_model
-from lvctl.models.interp import smooth_table
-from lvctl.models.tables import hermite_table
+from lvctl.core.interp import smooth_table
+from lvctl.core.tables import hermite_table
 from lvctl.trajectory import AscentOptions, optimise_ascent
 from lvctl.trajectory import kernel_cache as C
 from lvctl.trajectory import kernels as K
@@ -67,7 +67,7 @@ def test_hermite_table_equals_smooth_table_and_padding_changes_nothing():
     a = np.asarray(tab.function()(xs.reshape(1, -1))).ravel()
     b = np.asarray(ref(xs.reshape(1, -1))).ravel()
     assert np.max(np.abs(a - b)) < 1e-12, "same piecewise cubic as the if_else table"
-    from lvctl.models.tables import hermite_eval
+    from lvctl.core.tables import hermite_eval
 
     h = ca.MX.sym("h")
     padded = ca.Function("p", [h], [hermite_eval(h, *tab.inputs(1024), k=1)])

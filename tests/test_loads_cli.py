@@ -120,7 +120,7 @@ def test_filter_files_rate_blend_is_flown(tmp_path, capsys):
 
     from lvctl import examples
     from lvctl.cli.main import main as cli
-    from lvctl.filters.io import read_filter, write_filter
+    from lvctl.design.filter_file import read_filter, write_filter
 
     src = examples.path("saturn_v_class").with_name("saturn_v_filter_blended.toml")
     ff = read_filter(src)

@@ -73,7 +73,7 @@ def test_frozen_model_equals_python_control_forced_response(saturn, winds):
 
 def test_time_varying_model_against_nonlinear_simulate_flex(saturn):
     from lvctl.models import simulate_flex
-    from lvctl.stability.loops import controller_matrices
+    from lvctl.signoff.vehicle_loops import controller_matrices
 
     g = np.array([[0.501 - 0.002014 * 65, 1.039 - 0.00449 * 65, 0.0, 0.0]])
     _, filters = sleeper_autopilot()

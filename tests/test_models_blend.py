@@ -66,7 +66,7 @@ def test_blend_errors_name_the_field(vehicle):
 
 
 def test_blend_weight_dispersion_rescales_the_weights(vehicle):
-    from lvctl.stability.signoff_design import Dispersion, with_blend_errors
+    from lvctl.design.templates import Dispersion, with_blend_errors
 
     t = np.array([20.0, 100.0])
     b = null_mode_blend(vehicle, 25.0, np.linspace(0.0, 150.45, 11))

@@ -10,7 +10,7 @@ from lvctl.models.flex import pack_parameters
 from lvctl.models.linearize import flex_model_for, linear_models, linearize
 from lvctl.models.simulate import simulate_flex
 from lvctl.models.slices import slice_data
-from lvctl.vehicle.schema import LoadStation
+from lvctl.vehicle.equipment import LoadStation
 
 
 @pytest.fixture(scope="module")

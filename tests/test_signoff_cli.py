@@ -95,7 +95,7 @@ def test_filter_design_cli_writes_a_readable_filter(files, capsys):
                "--maxiter", "2", "--popsize", "3", "--method", "windows"])
     text = capsys.readouterr().out
     assert rc in (0, 1), text
-    from lvctl.filters.io import read_filter
+    from lvctl.design.filter_file import read_filter
 
     ff = read_filter(out)
     assert ff.forward and "a_acc" in ff.channels and ff.design["loops"] == 2
@@ -112,7 +112,7 @@ def test_filter_design_signoff_method(files, capsys):
                "--out", str(out), "--slices", "2", "--modes", "1", "--no-dispersions",
                "--maxiter", "2", "--popsize", "3", "--t-end", "144"])
     capsys.readouterr()
-    from lvctl.filters.io import read_filter
+    from lvctl.design.filter_file import read_filter
 
     ff = read_filter(out)
     assert ff.channels["a_acc"][0].kind == "low_pass_1" and ff.design["method"] == "signoff"

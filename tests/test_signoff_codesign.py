@@ -1,4 +1,4 @@
-"""Co-design of schedule targets and bending filter (lvctl.stability.signoff_codesign)."""
+"""Co-design of schedule targets and bending filter (lvctl.design.codesign)."""
 
 import numpy as np
 import pytest
@@ -6,11 +6,12 @@ import pytest
 from lvctl import examples
 from lvctl.autopilot import design_gains, rigid_coefficients
 from lvctl.errors import InputError
-from lvctl.filters import Requirements, low_pass_1
-from lvctl.stability.signoff_codesign import CodesignProblem, CodesignSpace, codesign
-from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, dispersed_plants, saturn_template
-from lvctl.stability.signoff_loops import sampled_loops
-from lvctl.stability.signoff_optimise import _One, _Scorer
+from lvctl.filters import low_pass_1
+from lvctl.signoff.requirements import Requirements
+from lvctl.design.codesign import CodesignProblem, CodesignSpace, codesign
+from lvctl.design.templates import DEFAULT_DISPERSIONS, dispersed_plants, saturn_template
+from lvctl.signoff.loops import sampled_loops
+from lvctl.design.search import _One, _Scorer
 
 T = np.array([20.0, 75.0, 140.0])
 TPL = saturn_template(second_lead=True)
@@ -102,7 +103,8 @@ def test_outer_approximation_scores_every_slice(vehicle):
 def test_template_sections_are_the_filter_it_builds(name):
     # the filter file written from a design must be the filter that was scored
     from lvctl.cli.cmd_codesign import _template
-    from lvctl.filters import cascade, filter_response
+    from lvctl.filters import cascade
+    from lvctl.stability.filtered import filter_response
 
     tpl = _template(name)
     p = {q.name: (np.sqrt(q.lo * q.hi) if q.log else 0.5 * (q.lo + q.hi) + 7.0)

@@ -7,7 +7,7 @@ import pytest
 
 from lvctl.errors import InputError
 from lvctl.filters import cascade, lead_lag, low_pass_2, notch
-from lvctl.filters.io import FilterFile, FilterSection, read_filter, write_filter
+from lvctl.design.filter_file import FilterFile, FilterSection, read_filter, write_filter
 from lvctl.stability import loop_response
 
 

@@ -10,7 +10,7 @@ from lvctl import examples
 from lvctl.autopilot import design_schedule, rigid_coefficients
 from lvctl.filters import low_pass_2, notch
 from lvctl.models import linearize
-from lvctl.stability.signoff_guidance import (
+from lvctl.signoff.guidance import (
     DriftGuidance,
     guidance_law,
     guidance_signoff,

@@ -11,8 +11,8 @@ from lvctl.autopilot import design_schedule, rigid_coefficients
 from lvctl.filters import bilinear, lag_1, lead_lag, notch, realise
 from lvctl.models import linearize
 from lvctl.stability import loop_response, margins, sampled_loop
-from lvctl.stability.signoff import SignoffSpec, slice_margins
-from lvctl.stability.signoff_loops import MEASUREMENTS, plant_modes, sampled_loops
+from lvctl.signoff.slices import SignoffSpec, slice_margins
+from lvctl.signoff.loops import MEASUREMENTS, plant_modes, sampled_loops
 
 T = 0.025
 T_S = np.array([30.0, 75.0, 130.0])
@@ -145,8 +145,8 @@ def test_requirement_checks_flag_the_unfiltered_vehicle(case):
 
 def test_filter_search_agrees_with_the_exact_signoff(case):
     from lvctl.filters import low_pass_1
-    from lvctl.stability.signoff_design import saturn_template
-    from lvctl.stability.signoff_optimise import search_filter
+    from lvctl.design.templates import saturn_template
+    from lvctl.design.search import search_filter
 
     _, sched, lm = case
     chan = {"a_acc": low_pass_1(corner_hz=0.02)}

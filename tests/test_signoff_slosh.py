@@ -1,4 +1,4 @@
-"""Slosh-damping requirement of a fixed design (lvctl.stability.signoff_slosh)."""
+"""Slosh-damping requirement of a fixed design (lvctl.signoff.slosh)."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import pytest
 
 from lvctl import examples
 from lvctl.errors import InputError
-from lvctl.filters.io import read_filter
-from lvctl.stability.signoff_slosh import slosh_damping_requirement
+from lvctl.design.filter_file import read_filter
+from lvctl.signoff.slosh import slosh_damping_requirement
 from lvctl.vehicle import with_slosh_damping
 
 BAFFLED = Path(examples.__file__).parent / "saturn_v_filter_baffled.toml"
@@ -29,7 +29,7 @@ def test_slosh_peak_scales_as_one_over_damping(design):
     # phase-stabilised aft slosh halves its peak loop gain (to the zero's influence)
     from lvctl.models import linear_models, slice_data
     from lvctl.stability.freqresp import freqresp_batch
-    from lvctl.stability.signoff_loops import plant_modes, sampled_loops
+    from lvctl.signoff.loops import plant_modes, sampled_loops
 
     v, ff, g = design
     peaks = []

@@ -8,7 +8,7 @@ from lvctl import examples
 from lvctl.autopilot import Gains
 from lvctl.filters import low_pass_1
 from lvctl.models import linearize
-from lvctl.stability.loops import FilterSet, closed_loops, open_loops
+from lvctl.signoff.vehicle_loops import FilterSet, closed_loops, open_loops
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,6 @@
 """Autopilot gains: rigid coefficients, control law, closed-form design, schedules.
 
-The rigid pitch loop in lvctl's conventions (REFERENCE.md section 1), the control
+The rigid pitch loop in lvctl's conventions (docs/conventions.md), the control
 law ``beta_c = -[a0 (theta - theta_c) + a1 theta' + g2 a_acc (+ b0 alpha)]``,
 closed-form gain design for attitude, drift-minimum, load-relief and
 angle-of-attack laws, and smooth gain schedules exported to CSV.

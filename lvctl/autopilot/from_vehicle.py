@@ -31,7 +31,7 @@ def rigid_coefficients(vehicle, trajectory=None, t_s=None) -> RigidCoefficients:
 
     References
     ----------
-    Mori (1999), eq. 6 and 17-19; REFERENCE.md section 1 (lvctl's conventions).
+    Mori (1999), eq. 6 and 17-19; docs/conventions.md (lvctl's conventions).
     """
     from lvctl.models.slices import slice_data
 

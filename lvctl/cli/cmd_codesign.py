@@ -3,7 +3,7 @@
 Searches the gain-schedule targets (``omega_c`` at knots, ``zeta_c``, optionally the
 accelerometer low-pass corner) together with the forward bending filter over time
 slices times dispersions against the sign-off's checks
-(:func:`lvctl.stability.signoff_codesign.codesign`), then writes the filter file
+(:func:`lvctl.design.codesign.codesign`), then writes the filter file
 (with its ``[schedule]`` targets) and the gain schedule designed from those targets
 at ``--schedule-slices`` slices (unfitted: the slice designs the search scored). Sign
 the pair off with ``lvctl stability``. Exit 0 when the design meets every requirement
@@ -32,14 +32,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, help="filter file to write (TOML)")
     p.add_argument("--schedule-out", required=True, help="gain schedule CSV to write")
     p.add_argument("--law", default="attitude", choices=("attitude", "drift-minimum",
-                                                         "load-relief"))
+                                                         "load-relief"),
+                   help="control law of the schedule (default: attitude)")
     p.add_argument("--knots", type=float, nargs="+",
                    help="omega_c knot times [s] (default: 7 over the trajectory)")
     p.add_argument("--omega-bounds", type=float, nargs=2, default=(0.4, 1.4),
                    metavar=("LO", "HI"), help="omega_c bounds [rad/s]")
     p.add_argument("--zeta-bounds", type=float, nargs=2, default=(0.35, 0.85),
-                   metavar=("LO", "HI"))
-    p.add_argument("--zeta-per-knot", action="store_true")
+                   metavar=("LO", "HI"), help="search bounds of the closed-loop damping zeta_c")
+    p.add_argument("--zeta-per-knot", action="store_true",
+                   help="one zeta_c per knot instead of one for the whole flight")
     p.add_argument("--template", choices=_TEMPLATES, default="allpass",
                    help="forward-filter template (allpass: all-pass + low-pass + notch + two "
                         "lead/lags; saturn: resonant low-pass + low-pass + notch + two lead/lags; "
@@ -50,11 +52,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--design-slices", type=int, default=16,
                    help="slices searched first; the worst of the rest are added in rounds")
     p.add_argument("--rounds", type=int, default=5, help="outer-approximation rounds")
-    p.add_argument("--schedule-slices", type=int, default=150)
+    p.add_argument("--schedule-slices", type=int, default=150,
+                   help="slices of the gain schedule written")
     p.add_argument("--guidance-omega-rad-s", type=float,
                    help="drift-guidance bandwidth to record with the schedule (not searched; "
                         "lvctl stability checks the guidance loop)")
-    p.add_argument("--sample-time-s", type=float, default=0.025)
+    p.add_argument("--sample-time-s", type=float, default=0.025,
+                   help="control period T_c [s]")
     p.add_argument("--no-dispersions", action="store_true", help="nominal plant only")
     p.add_argument("--blend-gyro-m", type=float,
                    help="blend a second rate gyro at this station against bending mode 1 "
@@ -67,10 +71,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "the baffles; recorded in the file's [design]); default: the vehicle's")
     p.add_argument("--start", help="filter file written by lvctl codesign (same template) whose "
                    "parameters and [schedule] seed the search")
-    p.add_argument("--maxiter", type=int, default=60)
-    p.add_argument("--popsize", type=int, default=8)
+    p.add_argument("--maxiter", type=int, default=60,
+                   help="differential-evolution generations")
+    p.add_argument("--popsize", type=int, default=8,
+                   help="differential-evolution population per parameter")
     p.add_argument("--polish", type=int, default=3000, help="Nelder-Mead evaluations after")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the search (same seed, same design)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=run)
 
@@ -79,8 +86,8 @@ _TEMPLATES = ("allpass", "saturn", "gain")
 
 
 def _template(name):
-    from lvctl.stability.gain_template import gain_template
-    from lvctl.stability.signoff_design import allpass_template, saturn_template
+    from lvctl.design.gain_template import gain_template
+    from lvctl.design.templates import allpass_template, saturn_template
 
     if name == "gain":
         return gain_template()
@@ -92,7 +99,7 @@ def _start_point(path, tpl, space, law):
     import numpy as np
 
     from lvctl.errors import InputError
-    from lvctl.filters.io import read_filter
+    from lvctl.design.filter_file import read_filter
 
     ff = read_filter(path)
     p = ff.design.get("template_params")
@@ -127,9 +134,9 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from lvctl.errors import InputError
-    from lvctl.filters.io import FilterFile, FilterSection, ScheduleTargets, write_filter
-    from lvctl.stability.signoff_codesign import CodesignSpace, codesign
-    from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS
+    from lvctl.design.filter_file import FilterFile, FilterSection, ScheduleTargets, write_filter
+    from lvctl.design.codesign import CodesignSpace, codesign
+    from lvctl.design.templates import DEFAULT_DISPERSIONS
     from lvctl.vehicle import load_vehicle
 
     vehicle = load_vehicle(args.vehicle)
@@ -161,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
     x0 = _start_point(args.start, tpl, space, args.law) if args.start else None
     disp = DEFAULT_DISPERSIONS[:1] if args.no_dispersions else DEFAULT_DISPERSIONS
     if blend is not None:
-        from lvctl.stability.signoff_design import with_blend_errors
+        from lvctl.design.templates import with_blend_errors
 
         disp = with_blend_errors(disp, args.blend_error)
     t = np.linspace(t0, t1, args.slices)

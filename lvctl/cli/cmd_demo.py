@@ -20,13 +20,18 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the demo; return 0 when the pipeline ran.
+    """Run the demo; 0 when every checked requirement is met, 1 (naming them) otherwise.
 
-    Requirement outcomes (stability margins, finite loads) are findings about the
-    design, reported in the summary and the report; ``lvctl stability`` is the gate
-    that exits 1 on them.
+    The products are written either way: a failed requirement is a finding about the
+    design, reported in the summary, the report and on standard error.
     """
+    import sys
+
     from lvctl.cli._demo import run_demo
 
-    run_demo(args.out, vehicle=args.vehicle, fast=args.fast)
-    return 0
+    results = run_demo(args.out, vehicle=args.vehicle, fast=args.fast)
+    failed = [r for r in results if not r.ok]
+    for r in failed:
+        rows = "; ".join(f"{q}: {v}" for q, v in r.summary)
+        print(f"lvctl demo: requirement not met in step {r.name!r} ({rows})", file=sys.stderr)
+    return 1 if failed else 0

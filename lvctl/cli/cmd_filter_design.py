@@ -2,8 +2,8 @@
 
 Searches the forward bending filter over time slices times dispersions with a fixed
 accelerometer low-pass, either against the sign-off's own checks
-(``--method signoff``, :func:`lvctl.stability.signoff_optimise.search_filter`, the
-default) or the Ares-I style windows of :func:`lvctl.filters.optimise_filter`
+(``--method signoff``, :func:`lvctl.design.search.search_filter`, the
+default) or the Ares-I style windows of :func:`lvctl.design.optimise_filter`
 (``--method windows``), and writes the filter file (TOML) for ``lvctl stability
 --filter`` (and, for ``windows``, the per-loop design table, CSV). Exit 0 when the
 design meets every requirement on every loop, 1 when not (the best filter found is
@@ -30,11 +30,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--schedule", required=True, help="gain schedule CSV (lvctl schedule)")
     p.add_argument("--out", required=True, help="filter file to write (TOML)")
     p.add_argument("--table", help="design table CSV (default: beside --out)")
-    p.add_argument("--method", choices=("signoff", "windows"), default="signoff")
-    p.add_argument("--slices", type=int, default=8)
+    p.add_argument("--method", choices=("signoff", "windows"), default="signoff",
+                   help="score candidates on the full sign-off checks, or on mode windows")
+    p.add_argument("--slices", type=int, default=8, help="time slices the filter is designed on")
     p.add_argument("--t-start", type=float, help="first slice [s] (default: schedule start)")
     p.add_argument("--t-end", type=float, help="last slice [s] (default: schedule end)")
-    p.add_argument("--sample-time-s", type=float, default=0.025)
+    p.add_argument("--sample-time-s", type=float, default=0.025,
+                   help="control period T_c [s]")
     p.add_argument("--accelerometer-filter-hz", type=float, default=0.02,
                    help="low-pass corner on the accelerometer (0: none)")
     p.add_argument("--accelerometer-damping", type=float,
@@ -44,9 +46,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="template with a second lead/lag section")
     p.add_argument("--modes", type=int, help="bending modes kept (default: the vehicle's)")
     p.add_argument("--no-dispersions", action="store_true", help="nominal plant only")
-    p.add_argument("--maxiter", type=int, default=40)
-    p.add_argument("--popsize", type=int, default=10)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--maxiter", type=int, default=40,
+                   help="differential-evolution generations")
+    p.add_argument("--popsize", type=int, default=10,
+                   help="differential-evolution population per parameter")
+    p.add_argument("--seed", type=int, default=0,
+                   help="seed of the search (same seed, same design)")
     p.set_defaults(func=run)
 
 
@@ -58,17 +63,17 @@ def run(args: argparse.Namespace) -> int:
 
     from lvctl.autopilot import GainSchedule
     from lvctl.errors import InputError
-    from lvctl.filters.io import FilterFile, FilterSection, write_filter
+    from lvctl.design.filter_file import FilterFile, FilterSection, write_filter
     from lvctl.io import write_table
-    from lvctl.stability.signoff_design import (
+    from lvctl.design.templates import (
         DEFAULT_DISPERSIONS,
         design_bending_filter,
         dispersed_plants,
         saturn_sections,
         saturn_template,
     )
-    from lvctl.stability.signoff_loops import sampled_loops
-    from lvctl.stability.signoff_optimise import search_filter
+    from lvctl.signoff.loops import sampled_loops
+    from lvctl.design.search import search_filter
     from lvctl.vehicle import load_vehicle
 
     vehicle = load_vehicle(args.vehicle)

@@ -25,6 +25,7 @@ stations), ``exceedance.png`` and ``envelope.png``.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -72,21 +73,6 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _unstable_slices(model, tol_rad_s: float = 5e-3) -> tuple[list[tuple[float, float]], float]:
-    """Slices whose frozen closed loop grows faster than ``tol``, and the amplification bound.
-
-    The bound is ``exp(sum max(growth_k, 0) * duration_k)`` over the slices: a slow
-    divergence (e.g. a drift root) over a short time does not spoil the loads.
-    """
-    out, expo = [], 0.0
-    for k, t in enumerate(model.slice_t_s):
-        growth = float(np.linalg.eigvals(model.A[k]).real.max())
-        if growth > tol_rad_s:
-            out.append((float(t), growth))
-            expo += growth * float(model.slice_steps[k]) * model.dt_s
-    return out, float(np.exp(min(expo, 700.0)))
-
-
 def _winds(args):
     from lvctl.env.wind import (
         VonKarmanSpectrum,
@@ -118,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.filters import sleeper_lag_filter
     from lvctl.io import atomic_write_dir, write_table
     from lvctl.loads import (
+        divergence,
         load_model,
         percentile_loads,
         simulate_ensemble,
@@ -125,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
         station_envelope,
     )
     from lvctl.plot.loads import plot_envelope, plot_exceedance
-    from lvctl.stability.loops import FilterSet
+    from lvctl.signoff.vehicle_loops import FilterSet
 
     from lvctl.vehicle import load_vehicle
 
@@ -142,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
         if args.no_lag:
             filters = None
     if args.filter is not None:
-        from lvctl.filters.io import read_filter
+        from lvctl.design.filter_file import read_filter
 
         ffile = read_filter(args.filter)
         filters = ffile.filter_set()
@@ -160,21 +147,17 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--dt {args.dt} with times {t0}-{t1} s gives no steps")
     model = load_model(vehicle, gains=gains, filters=filters, t_span=(t0, t0 + n * args.dt),
                        dt_s=args.dt, n_modes=args.n_modes)
-    unstable, gain = _unstable_slices(model)
-    if unstable and gain <= 10.0:
-        import sys
-
-        print(f"lvctl loads: warning: slow growth at {len(unstable)} slice(s) (largest "
-              f"{max(g for _, g in unstable):.3g} 1/s); bounded amplification {gain:.3g} "
+    div = divergence(model)
+    if div.slices and not div.diverges:
+        print(f"lvctl loads: warning: slow growth at {len(div.slices)} slice(s) (largest "
+              f"{div.worst[1]:.3g} 1/s); bounded amplification {div.amplification:.3g} "
               "over the window", file=sys.stderr)
-    elif unstable:
-        import sys
-
-        worst = max(unstable, key=lambda r: r[1])
-        print(f"lvctl loads: the closed loop is unstable at {len(unstable)} of "
-              f"{model.slice_t_s.size} slices (e.g. t = {worst[0]:.2f} s, growth rate "
-              f"{worst[1]:.3g} 1/s, amplification up to {gain:.3g}): loads would diverge, "
-              "nothing written. Check the design "
+    elif div.diverges:
+        t_w, g_w = div.worst
+        print(f"lvctl loads: the closed loop is unstable at {len(div.slices)} of "
+              f"{div.n_slices} slices (e.g. t = {t_w:.2f} s, growth rate "
+              f"{g_w:.3g} 1/s, amplification up to {div.amplification:.3g}): loads would "
+              "diverge, nothing written. Check the design "
               "with lvctl stability, or give a --filter / --schedule that stabilises it.",
               file=sys.stderr)
         return 1

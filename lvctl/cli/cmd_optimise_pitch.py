@@ -35,18 +35,26 @@ def register(sub: argparse._SubParsersAction) -> None:
                        ("target-perigee", "m"), ("target-apogee", "m")):
         p.add_argument(f"--{name}-{unit}", type=float, help=f"override the mission {name}")
     p.add_argument("--target-gamma-deg", type=float, help="override the burnout flight-path angle")
-    p.add_argument("--target-kind", choices=("burnout", "orbit"))
-    p.add_argument("--target-stage", type=int)
-    p.add_argument("--max-q-pa", type=float)
-    p.add_argument("--max-q-alpha-pa-deg", type=float)
-    p.add_argument("--max-axial-accel-m-s2", type=float)
-    p.add_argument("--kick-start-min-s", type=float)
-    p.add_argument("--kick-start-max-s", type=float)
+    p.add_argument("--target-kind", choices=("burnout", "orbit"),
+                   help="target kind (default: the vehicle's [mission] target)")
+    p.add_argument("--target-stage", type=int,
+                   help="stage whose burn ends at the target (default: the mission's)")
+    p.add_argument("--max-q-pa", type=float,
+                   help="dynamic-pressure limit [Pa] (default: the mission's)")
+    p.add_argument("--max-q-alpha-pa-deg", type=float,
+                   help="q-alpha limit [Pa deg] (default: the mission's)")
+    p.add_argument("--max-axial-accel-m-s2", type=float,
+                   help="axial-acceleration limit [m/s2] (default: the mission's)")
+    p.add_argument("--kick-start-min-s", type=float,
+                   help="earliest kick-turn start [s] (default: the mission's)")
+    p.add_argument("--kick-start-max-s", type=float,
+                   help="latest kick-turn start [s] (default: the mission's)")
     p.add_argument("--zero-lift-q-fraction", type=float, default=0.1,
                    help="end the zero-lift turn when q has fallen to this fraction of its peak")
     p.add_argument("--zero-lift-end-s", type=float,
                    help="end the zero-lift turn at this time instead")
-    p.add_argument("--n-intervals", type=int, default=120)
+    p.add_argument("--n-intervals", type=int, default=120,
+                   help="shooting intervals (the grid of the step pitch-rate program)")
     p.add_argument("--fixed-cutoff", action="store_true",
                    help="burn to burnout (no early cutoff)")
     p.add_argument("--no-rotation", action="store_true", help="non-rotating Earth")

@@ -104,12 +104,8 @@ def _write_vehicle_modes(path: Path, feed, meta: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Run the analysis and write ``DIR``; return the exit code."""
-    from lvctl.pogo.descriptor import mode_damping, pogo_pencil
-    from lvctl.pogo.maps import critical_bubble_frequency, stability_map
-    from lvctl.pogo.modal_root import modal_root, unstable_roots_in_band
-    from lvctl.pogo.nyquist import pogo_nyquist
-    from lvctl.pogo.transfer import mori_open_loop, resonant_bubble_frequency
+    """Run the survey (:func:`lvctl.pogo.survey.pogo_survey`) and write ``DIR``."""
+    from lvctl.pogo.survey import pogo_survey
 
     n_t = _positive_int("times", args.times)
     n_mt = _positive_int("map-times", args.map_times)
@@ -118,6 +114,7 @@ def run(args: argparse.Namespace) -> int:
     base_meta = {"vehicle": args.vehicle, "feed": feed_path, "modes_from": source}
     if vehicle is not None:
         base_meta["vehicle_name"] = vehicle.name
+    survey = pogo_survey(feed, n_times=n_t, map_times=n_mt, map_bubbles=n_mb)
     out = Path(args.out)
     with atomic_write_dir(out) as tmp:
         if source == "vehicle":
@@ -126,64 +123,18 @@ def run(args: argparse.Namespace) -> int:
                 from lvctl.plot.pogo import plot_axial_modes, save_figure
                 save_figure(plot_axial_modes(feed.modes, title=f"axial modes of {vehicle.name}"),
                             tmp / "vehicle_modes.png")
-        summary = {k: [] for k in ("mode_index", "t_s", "modal_freq_hz", "transit_time_s",
-                                   "bubble_freq_hz", "resonant_bubble_freq_hz",
-                                   "critical_bubble_freq_hz", "gain_margin_at_critical")}
-        for im, mode in enumerate(feed.modes):
-            meta = dict(base_meta, mode=mode.name)
-            t = np.linspace(mode.t_s[0], mode.t_s[-1], n_t)
-            cols = {k: [] for k in ("time_s", "modal_freq_hz", "bubble_freq_hz",
-                                    "band_unstable_roots", "modal_damping", "modal_gain_margin",
-                                    "unstable_poles", "gain_margin", "crossover_hz",
-                                    "damping_lumped", "observed_pogo")}
-            curves = []
-            for k, ti in enumerate(t):
-                ms, lines = mode.at(ti), feed.active_lines(mode, ti)
-                ny = pogo_nyquist([ms], lines, feed.engine)
-                root = modal_root(ms, lines, feed.engine)
-                nb = unstable_roots_in_band([ms], lines, feed.engine, 0.75 * ms.freq_hz,
-                                            1.25 * ms.freq_hz)
-                damp = mode_damping(pogo_pencil([ms], lines, feed.engine))[0].damping
-                obs = mode.observed_pogo_s
-                cols["time_s"].append(ti)
-                cols["modal_freq_hz"].append(ms.freq_hz)
-                cols["bubble_freq_hz"].append(lines[0].bubble_freq_hz)
-                cols["band_unstable_roots"].append(nb)
-                cols["modal_damping"].append(root.damping)
-                cols["modal_gain_margin"].append(min(root.gain_margin, 1e12))
-                cols["unstable_poles"].append(ny.unstable_poles)
-                cols["gain_margin"].append(min(ny.gain_margin, 1e12))
-                cols["crossover_hz"].append(ny.crossover_hz)
-                cols["damping_lumped"].append(damp)
-                cols["observed_pogo"].append(float(obs is not None and obs[0] <= ti <= obs[1]))
-                if k % max(1, n_t // 4) == 0:
-                    f = np.linspace(0.7 * ms.freq_hz, 1.3 * ms.freq_hz, 600)
-                    curves.append((f"t = {ti:.0f} s", mori_open_loop(2j * np.pi * f, ms, lines,
-                                                                     feed.engine)))
-            cols["crossover_hz"] = np.nan_to_num(np.asarray(cols["crossover_hz"]), nan=-1.0)
-            write_table(tmp / f"stability_{mode.name}.csv", cols, meta=dict(
-                meta, lines=",".join(ln.name for ln in feed.active_lines(mode, t[0])),
+        for ms in survey.modes:
+            meta = dict(base_meta, mode=ms.name)
+            write_table(tmp / f"stability_{ms.name}.csv", ms.table, meta=dict(
+                meta, lines=",".join(ms.lines),
                 band_unstable_roots="unstable roots within +/-25 % of the modal frequency",
                 modal_damping="root continued from the structural pole (distributed line)",
                 unstable_poles="Nyquist count over the whole axis (includes line harmonics)",
                 crossover_hz="-1 where the loop never crosses the positive real axis"),
                 comment="lvctl pogo: Nyquist verdict and margins (Mori 1999 section 6)")
-            obs = mode.observed_pogo_s
-            tc = float(np.mean(obs)) if obs else float(t[n_t // 2])
-            ms, lines = mode.at(tc), feed.active_lines(mode, tc)
-            ln = lines[0]
-            try:
-                fbar = resonant_bubble_frequency(ms.freq_hz, ln.transit_time_s)
-            except InputError:
-                fbar = float("nan")
-            fcrit, gcrit = critical_bubble_frequency(ms, lines, feed.engine, n=60)
-            for key, v in zip(summary, (im, tc, ms.freq_hz, ln.transit_time_s, ln.bubble_freq_hz,
-                                        fbar, fcrit, gcrit), strict=True):
-                summary[key].append(v)
-            fb = ln.bubble_freq_hz * np.linspace(0.5, 1.5, n_mb)
-            smap = stability_map(feed, mode.name, np.linspace(mode.t_s[0], mode.t_s[-1], n_mt), fb)
+            smap = ms.stability_map
             tt, bb = np.meshgrid(smap.t_s, smap.bubble_freq_hz, indexing="ij")
-            write_table(tmp / f"map_{mode.name}.csv", {
+            write_table(tmp / f"map_{ms.name}.csv", {
                 "time_s": tt.ravel(), "bubble_freq_hz": bb.ravel(),
                 "band_unstable_roots": smap.band_unstable.ravel(),
                 "modal_damping": smap.modal_damping.ravel(),
@@ -192,12 +143,11 @@ def run(args: argparse.Namespace) -> int:
             }, meta=dict(meta, line=smap.line), comment="lvctl pogo: stability map")
             if not args.no_plots:
                 from lvctl.plot.pogo import plot_nyquist, plot_stability_map, save_figure
-                save_figure(plot_nyquist(curves, title=f"OL(j omega), mode {mode.name}"),
-                            tmp / f"nyquist_{mode.name}.png")
-                save_figure(plot_stability_map(smap), tmp / f"map_{mode.name}.png")
-        summary["resonant_bubble_freq_hz"] = np.nan_to_num(
-            np.asarray(summary["resonant_bubble_freq_hz"]), nan=-1.0)
-        write_table(tmp / "bubble_frequencies.csv", summary, meta=dict(
+                curves = [(label, ol) for label, _, ol in ms.curves]
+                save_figure(plot_nyquist(curves, title=f"OL(j omega), mode {ms.name}"),
+                            tmp / f"nyquist_{ms.name}.png")
+                save_figure(plot_stability_map(smap), tmp / f"map_{ms.name}.png")
+        write_table(tmp / "bubble_frequencies.csv", survey.bubble_frequencies, meta=dict(
             base_meta, modes=",".join(m.name for m in feed.modes),
             resonant_bubble_freq_hz="Mori eq. 40 (-1: tan <= 0)"),
             comment="lvctl pogo: resonant (eq. 40) and critical bubble frequencies")

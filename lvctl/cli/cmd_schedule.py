@@ -22,7 +22,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--trajectory", help="trajectory CSV (lvctl optimise-pitch output); "
                    "default: the vehicle's nominal trajectory")
     p.add_argument("--law", default="drift-minimum",
-                   choices=("attitude", "drift-minimum", "load-relief", "alpha"))
+                   choices=("attitude", "drift-minimum", "load-relief", "alpha"),
+                   help="control law (default: drift-minimum)")
     p.add_argument("--omega-c", type=float, nargs="+", default=[0.8],
                    help="target rigid frequency [rad/s]: one value, or values at --t-table")
     p.add_argument("--zeta-c", type=float, nargs="+", default=[0.5],
@@ -78,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     t = np.linspace(t0, t1, args.slices)
     law = args.law
     if args.targets:
-        from lvctl.filters.io import read_filter
+        from lvctl.design.filter_file import read_filter
 
         tg = read_filter(args.targets).schedule
         if tg is None:

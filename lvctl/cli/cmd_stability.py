@@ -7,6 +7,7 @@ requirement failed, 2 bad input (via :mod:`lvctl.cli.main`).
 from __future__ import annotations
 
 import argparse
+import sys
 
 __all__ = ["register", "run"]
 
@@ -47,11 +48,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="gain stabilisation: peak loop gain at most this")
     g.add_argument("--phase-window-deg", type=float, nargs=2, default=(-60.0, 60.0),
                    metavar=("LO", "HI"), help="phase stabilisation window of the loop phase")
-    g.add_argument("--bending-policy", choices=("either", "gain", "phase"), default="either")
+    g.add_argument("--bending-policy", choices=("either", "gain", "phase"), default="either",
+                   help="bending modes must be gain or phase stabilised (either), or one")
     g.add_argument("--check-slosh", action="store_true",
                    help="require slosh modes gain or phase stabilised too")
-    g.add_argument("--min-delay-margin-s", type=float, default=0.0)
-    g.add_argument("--min-disk-margin", type=float, default=0.0)
+    g.add_argument("--min-delay-margin-s", type=float, default=0.0,
+                   help="required delay margin [s] (0: not checked)")
+    g.add_argument("--min-disk-margin", type=float, default=0.0,
+                   help="required disk margin (0: not checked)")
     g.add_argument("--drift-tolerance-rad-s", type=float, default=5e-3,
                    help="accepted |drift root| of the drift-minimum law")
     q = p.add_argument_group("guidance loop (Mori Fig. 13)")
@@ -60,11 +64,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("--guidance-omega-rad-s", type=float,
                    help="drift-guidance bandwidth (default: the filter file's "
                         "[schedule] guidance_omega_rad_s, else 0.1)")
-    q.add_argument("--guidance-damping", type=float, default=0.7)
+    q.add_argument("--guidance-damping", type=float, default=0.7,
+                   help="damping of the drift-guidance pair")
     q.add_argument("--guidance-q-pa", type=float, default=2000.0,
                    help="slices after max q below this dynamic pressure get the guidance check")
     p.add_argument("--report", required=True, help="output folder")
-    p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--no-plots", action="store_true",
+                   help="write the tables and summary only (no Bode, Nyquist, Nichols)")
     p.set_defaults(func=run)
 
 
@@ -74,12 +80,13 @@ def run(args: argparse.Namespace) -> int:
 
     from lvctl.autopilot import GainSchedule
     from lvctl.errors import InputError
-    from lvctl.filters import Requirements
-    from lvctl.filters.io import read_filter
-    from lvctl.stability.signoff import SignoffSpec
-    from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, design_cases
-    from lvctl.stability.signoff_guidance import DriftGuidance
-    from lvctl.stability.signoff_run import summary_text, vehicle_signoff, write_report
+    from lvctl.signoff.requirements import Requirements
+    from lvctl.design.filter_file import read_filter
+    from lvctl.signoff.slices import SignoffSpec
+    from lvctl.design.templates import DEFAULT_DISPERSIONS, design_cases
+    from lvctl.signoff.guidance import DriftGuidance
+    from lvctl.report.signoff import write_report
+    from lvctl.signoff.run import summary_text, vehicle_signoff
     from lvctl.vehicle import load_vehicle
 
     vehicle = load_vehicle(args.vehicle)
@@ -91,21 +98,21 @@ def run(args: argparse.Namespace) -> int:
     ff = read_filter(args.filter) if args.filter else None
     if ff is not None and ff.rate_blend is not None:
         vehicle = ff.flown_on(vehicle)
-        print(f"note: filter {args.filter} blends a second rate gyro at "
+        print(f"lvctl stability: note: filter {args.filter} blends a second rate gyro at "
               f"{ff.rate_blend.station_m:g} m (weights {min(ff.rate_blend.weight):.3f}-"
-              f"{max(ff.rate_blend.weight):.3f}); signing off with it")
+              f"{max(ff.rate_blend.weight):.3f}); signing off with it", file=sys.stderr)
     T = args.sample_time_s if args.sample_time_s is not None else (
         ff.sample_time_s if ff and ff.sample_time_s else 0.025)
     if not (np.isfinite(T) and T > 0):
         raise InputError(f"--sample-time-s {T!r} must be > 0")
     if ff and ff.sample_time_s and abs(ff.sample_time_s - T) > 1e-12:
-        print(f"note: filter {args.filter} was designed for T_c = {ff.sample_time_s:g} s; "
-              f"signing off at {T:g} s")
+        print(f"lvctl stability: note: filter {args.filter} was designed for T_c = "
+              f"{ff.sample_time_s:g} s; signing off at {T:g} s", file=sys.stderr)
     zs = ff.design.get("slosh_damping") if ff else None
     if isinstance(zs, (int, float)) and args.slosh_damping is None:
-        print(f"note: filter {args.filter} was designed for slosh damping {zs:g} in every "
-              f"tank; signing off with the vehicle's (pass --slosh-damping {zs:g} for the "
-              "tanks the design needs)")
+        print(f"lvctl stability: note: filter {args.filter} was designed for slosh damping "
+              f"{zs:g} in every tank; signing off with the vehicle's (pass --slosh-damping "
+              f"{zs:g} for the tanks the design needs)", file=sys.stderr)
     traj = vehicle.nominal
     if traj is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")

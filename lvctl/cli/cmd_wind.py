@@ -28,7 +28,8 @@ def register(subparsers) -> None:
     s.add_argument("--peak-km", type=float, required=True, help="peak altitude, km")
     s.add_argument("--percentile", type=float, default=95.0, help="probability level, percent")
     s.add_argument("--gust", action="store_true", help="superimpose the 1-cosine gust (envelope)")
-    s.add_argument("--method", choices=("envelope", "mori", "reversal"), default="envelope")
+    s.add_argument("--method", choices=("envelope", "mori", "reversal"), default="envelope",
+                   help="MSFC envelope, Mori's synthetic profile, or Baron's shear reversal")
     s.add_argument("--azimuth-deg", type=float, default=90.0, help="launch azimuth (mori)")
     s.add_argument("--ensemble", type=Path, help="folder of measured soundings (mori)")
     s.add_argument("--side", choices=("high", "low"), default="high", help="mori level side")
@@ -43,20 +44,22 @@ def register(subparsers) -> None:
     sp.add_argument("--azimuth-deg", type=float, help="launch azimuth (vector files)")
     sp.add_argument("--step-m", type=float, default=25.0, help="resampling step")
     sp.add_argument("--averaging-m", type=float, default=600.0, help="rawinsonde averaging")
-    sp.add_argument("--shape", choices=("running-mean", "gaussian"), default="running-mean")
+    sp.add_argument("--shape", choices=("running-mean", "gaussian"), default="running-mean",
+                    help="averaging kernel of the rawinsonde response")
     sp.add_argument("--out", type=Path, required=True, help="output folder")
     sp.set_defaults(wind_func="_split")
 
     e = sub.add_parser("ensemble", help="generate a seeded random ensemble with a target PSD")
     e.add_argument("--n", type=int, default=1000, help="number of profiles")
-    e.add_argument("--seed", type=int, default=1)
+    e.add_argument("--seed", type=int, default=1, help="seed (same seed, same ensemble)")
     e.add_argument("--sigma-m-s", type=float, default=2.0, help="von Karman sigma")
     e.add_argument("--length-m", type=float, default=500.0, help="von Karman scale L")
-    e.add_argument("--shape", choices=("von-karman", "dryden"), default="von-karman")
+    e.add_argument("--shape", choices=("von-karman", "dryden"), default="von-karman",
+                   help="turbulence spectrum")
     e.add_argument("--mean", type=Path, help="monthly-mean profile CSV (altitude_m,wind_m_s)")
-    e.add_argument("--bottom-km", type=float, default=2.0)
-    e.add_argument("--top-km", type=float, default=16.0)
-    e.add_argument("--step-m", type=float, default=25.0)
+    e.add_argument("--bottom-km", type=float, default=2.0, help="lowest altitude [km]")
+    e.add_argument("--top-km", type=float, default=16.0, help="highest altitude [km]")
+    e.add_argument("--step-m", type=float, default=25.0, help="altitude step [m]")
     e.add_argument("--ascent-speed-m-s", type=float,
                    help="also write the PSD in flight-time frequency for this ascent speed")
     e.add_argument("--out", type=Path, required=True, help="output folder")

@@ -6,7 +6,7 @@ Two forms:
   linear molecular-scale temperature, the hydrostatic pressure law, and the Table 8
   molecular-weight ratio between 80 and 86 km) for numpy arrays of geometric altitude.
 * :func:`atmosphere_casadi` is a C2-smooth CasADi expression for optimisers: cubic
-  splines (``lvctl.models.interp.smooth_table``) of kinetic temperature, molecular-scale
+  splines (``lvctl.core.interp.smooth_table``) of kinetic temperature, molecular-scale
   temperature and ``ln p`` through the exact values on a grid refined near the layer
   boundaries, with density and speed of sound from the gas law. It removes the
   temperature kinks at the layer boundaries (which make ``drho/dh`` jump and can stall
@@ -223,7 +223,7 @@ def atmosphere_function() -> ca.Function:
     ----------
     U.S. Standard Atmosphere, 1976, NOAA-S/T 76-1562 (the data fitted).
     """
-    from lvctl.models.interp import smooth_table
+    from lvctl.core.interp import smooth_table
 
     z = _smooth_grid()
     t, tm, p = _exact(z)

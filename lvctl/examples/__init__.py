@@ -8,16 +8,17 @@ scripts ``studies/reconstruct_*.py`` regenerate them.
 from __future__ import annotations
 
 import dataclasses
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from lvctl.data import VEHICLES, vehicle_path
 from lvctl.errors import InputError
+from lvctl.vehicle import load_vehicle
 
 __all__ = ["names", "path", "load", "uniform_beam"]
 
-_NAMES = ("saturn_v_class", "uniform_beam", "h1_class")
+_NAMES = VEHICLES
 
 
 def names() -> tuple[str, ...]:
@@ -35,13 +36,11 @@ def path(name: str) -> Path:
     """
     if name not in _NAMES:
         raise InputError(f"no bundled vehicle {name!r}; known: {', '.join(_NAMES)}")
-    return Path(str(resources.files(__name__).joinpath(f"{name}.toml")))
+    return vehicle_path(name)
 
 
 def load(name: str):
     """Load a bundled vehicle by name (a :class:`lvctl.Vehicle`)."""
-    from lvctl.vehicle import load_vehicle
-
     return load_vehicle(path(name))
 
 

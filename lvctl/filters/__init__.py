@@ -1,4 +1,9 @@
-"""Bending filters: continuous prototypes, bilinear digital filters, design across flight."""
+"""Bending filters: continuous prototypes, bilinear digital filters, named filters.
+
+Pure filter mathematics (the layer before :mod:`lvctl.stability`). The filtered loops'
+responses are :mod:`lvctl.stability.filtered`; the requirements of a filtered loop
+:mod:`lvctl.signoff.requirements`; filter search and filter files :mod:`lvctl.design`.
+"""
 
 from lvctl._lazy import lazy_exports
 
@@ -12,18 +17,9 @@ _EXPORTS = {
     "run_difference_equation": "digital",
     "run_second_order_sections": "digital",
     "second_order_sections": "digital",
-    "closed_loop_stable": "loops",
-    "filter_response": "loops",
-    "loop_at_actuator": "loops",
     "SLEEPER_LAG_HZ": "named",
     "ryan_rate_gyro_filter": "named",
     "sleeper_lag_filter": "named",
-    "FilterDesign": "optimise",
-    "FilterParam": "optimise",
-    "FilterTemplate": "optimise",
-    "FrozenLoop": "optimise",
-    "low_pass_notch_template": "optimise",
-    "optimise_filter": "optimise",
     "biquad": "prototypes",
     "cascade": "prototypes",
     "lag_1": "prototypes",
@@ -32,29 +28,10 @@ _EXPORTS = {
     "low_pass_1": "prototypes",
     "low_pass_2": "prototypes",
     "notch": "prototypes",
-    "LoopMargins": "requirements",
-    "MarginEvaluator": "requirements",
-    "ModeWindow": "requirements",
-    "Requirements": "requirements",
-    "evaluate_margins": "requirements",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
-    "FilterDesign",
-    "FilterParam",
-    "FilterTemplate",
-    "FrozenLoop",
-    "LoopMargins",
-    "MarginEvaluator",
-    "ModeWindow",
-    "Requirements",
-    "closed_loop_stable",
-    "evaluate_margins",
-    "filter_response",
-    "loop_at_actuator",
-    "low_pass_notch_template",
-    "optimise_filter",
     "SLEEPER_LAG_HZ",
     "DifferenceEquation",
     "DigitalAccuracy",

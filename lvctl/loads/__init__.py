@@ -29,6 +29,9 @@ from lvctl._lazy import lazy_exports
 
 _EXPORTS = {
     "chunk_bounds": "distributed",
+    "Divergence": "divergence",
+    "divergence": "divergence",
+    "AMPLIFICATION_LIMIT": "divergence",
     "simulate_ensemble": "distributed",
     "BendingPartials": "equations",
     "axial_force": "equations",
@@ -67,6 +70,9 @@ _EXPORTS = {
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
+    "Divergence",
+    "divergence",
+    "AMPLIFICATION_LIMIT",
     "BendingPartials", "bending_partials", "bending_moment", "mass_above", "axial_force",
     "equivalent_axial_load", "unit_compressive_load", "q_alpha", "envelope",
     "LoadModel", "load_model", "station_name", "with_stations",

@@ -2,7 +2,7 @@
 
 :func:`load_model` linearises the flexible vehicle (:func:`lvctl.models.linearize`) at
 the midpoints of coefficient slices along the trajectory, closes the autopilot loop
-(:func:`lvctl.stability.loops.closed_loops`) and adds load outputs: the bending moment
+(:func:`lvctl.signoff.vehicle_loops.closed_loops`) and adds load outputs: the bending moment
 at every station split into its rigid (aerodynamic plus rigid inertia) and elastic
 (bending-mode inertia) parts, ``q*alpha``, and the quasi-static axial force used by the
 combined loads. Between slice edges the coefficients are held (Baron's variable
@@ -191,7 +191,7 @@ def station_name(x_m: float) -> str:
 
 def with_stations(vehicle, x_m):
     """A copy of a vehicle with extra load stations at ``x_m`` (names from :func:`station_name`)."""
-    from lvctl.vehicle.schema import LoadStation
+    from lvctl.vehicle.equipment import LoadStation
 
     have = {ls.name for ls in vehicle.load_stations}
     extra = tuple(LoadStation(name=station_name(float(x)), station_m=float(x))
@@ -285,7 +285,7 @@ def load_model(
     slice_s : float
         Length of the coefficient slices (a whole number of steps); coefficients are
         those at each slice's midpoint.
-    filters : lvctl.stability.loops.FilterSet, optional
+    filters : lvctl.signoff.vehicle_loops.FilterSet, optional
         Shaping filters of the control law.
     trajectory : object, optional
         Default the vehicle's nominal.
@@ -307,7 +307,7 @@ def load_model(
     """
     from lvctl.models import linearize
     from lvctl.models.flight import flight_conditions
-    from lvctl.stability.loops import closed_loops
+    from lvctl.signoff.vehicle_loops import closed_loops
 
     t = _grid(t_span, dt_s)
     if stations_m is not None:

@@ -100,7 +100,7 @@ def sleeper_autopilot(t_s=None):
     Returns
     -------
     gains : lvctl.autopilot.Gains
-    filters : lvctl.stability.loops.FilterSet
+    filters : lvctl.signoff.vehicle_loops.FilterSet
         Sleeper's 0.239 Hz forward lag filter.
 
     References
@@ -109,7 +109,7 @@ def sleeper_autopilot(t_s=None):
     """
     from lvctl.autopilot import Gains
     from lvctl.filters import sleeper_lag_filter
-    from lvctl.stability.loops import FilterSet
+    from lvctl.signoff.vehicle_loops import FilterSet
 
     t = np.arange(0.0, 152.0) if t_s is None else np.asarray(t_s, dtype=float)
     g = Gains(a0=0.501 - 0.002014 * t, a1_s=1.039 - 0.00449 * t, t_s=t)

@@ -6,7 +6,8 @@
   a trajectory;
 * :mod:`lvctl.models.linearize`: exact linear models, vectorised over slices;
 * :mod:`lvctl.models.simulate`: nonlinear time-varying reference simulation;
-* :mod:`lvctl.models.interp`: smooth CasADi Mach tables;
+* :mod:`lvctl.core.interp` and :mod:`lvctl.core.tables` (the core layer): smooth CasADi
+  tables, re-exported here;
 * :mod:`lvctl.models.ascent`: the point-mass ascent dynamics of the optimiser.
 """
 
@@ -27,9 +28,9 @@ _EXPORTS = {
     "TrajectoryTable": "flight",
     "flight_conditions": "flight",
     "read_trajectory": "flight",
-    "evaluate_table": "interp",
-    "smooth_table": "interp",
-    "table_ppoly": "interp",
+    "evaluate_table": "lvctl.core.interp",
+    "smooth_table": "lvctl.core.interp",
+    "table_ppoly": "lvctl.core.interp",
     "LinearModels": "linearize",
     "flex_model_for": "linearize",
     "linear_models": "linearize",

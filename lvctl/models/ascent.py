@@ -46,7 +46,7 @@ from lvctl.models.ascent_core import (
     AscentFunctions,
     atmosphere_bspline,
 )
-from lvctl.models.tables import HermiteTable, hermite_table
+from lvctl.core.tables import HermiteTable, hermite_table
 
 __all__ = [
     "Planet",
@@ -100,7 +100,7 @@ EARTH = Planet()
 
 
 def wind_table(altitude_m=None, wind_m_s=None, *, name: str = "wind") -> HermiteTable:
-    """The in-plane wind profile as a :class:`~lvctl.models.tables.HermiteTable`.
+    """The in-plane wind profile as a :class:`~lvctl.core.tables.HermiteTable`.
 
     Parameters
     ----------

@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 
 from lvctl.env.atmosphere import atmosphere_function, us76
-from lvctl.models.tables import hermite_eval
+from lvctl.core.tables import hermite_eval
 
 __all__ = ["CONSTANT_NAMES", "AscentFunctions", "atmosphere_bspline", "P_SL_PA"]
 
@@ -177,7 +177,7 @@ class AscentFunctions:
     constants : casadi.DM or casadi.MX
         Ordered as :data:`CONSTANT_NAMES`.
     wind : tuple of three (grid, data, ends) or casadi.Function
-        Inputs of :func:`lvctl.models.tables.hermite_eval` (one column), or a fixed
+        Inputs of :func:`lvctl.core.tables.hermite_eval` (one column), or a fixed
         function ``h -> w``.
     aero : tuple of three
         Inputs of the two-column Mach table ``[C_A, C_N_alpha]``.

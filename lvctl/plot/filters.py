@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib import colormaps, colors
 from matplotlib.figure import Figure
 
-from lvctl.filters.loops import filter_response
-from lvctl.filters.optimise import FilterDesign
+from lvctl.stability.filtered import filter_response
+from lvctl.design.filter_search import FilterDesign
 from lvctl.plot.common import new_figure, save_figure
 
 __all__ = ["filter_bode_figure", "filter_design_figure", "cm_scalar"]
@@ -83,7 +83,7 @@ def filter_design_figure(design: FilterDesign, *, path: str | os.PathLike | None
     Parameters
     ----------
     design : FilterDesign
-        Result of :func:`lvctl.filters.optimise_filter`.
+        Result of :func:`lvctl.design.optimise_filter`.
     path : path-like, optional
         Save the figure there (atomically).
 

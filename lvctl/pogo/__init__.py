@@ -10,6 +10,9 @@ References
 from lvctl._lazy import lazy_exports
 
 _EXPORTS = {
+    "ModeSurvey": "survey",
+    "PogoSurvey": "survey",
+    "pogo_survey": "survey",
     "FeedError": "config",
     "load_feed": "config",
     "parse_feed": "config",
@@ -66,6 +69,9 @@ _EXPORTS = {
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
+    "pogo_survey",
+    "PogoSurvey",
+    "ModeSurvey",
     "Accumulator", "AxialMode", "Engine", "FeedLine", "FeedSystem", "ModalState",
     "bubble_frequency_hz", "resonant_bubble_frequency", "feed_response", "mori_open_loop",
     "loop_gain", "NyquistResult", "frequency_grid", "pogo_nyquist",

@@ -1,4 +1,8 @@
-"""Stability analysis: loops, margins, sampled data, multirate loops, pencils."""
+"""Vehicle-agnostic LTI analysis: margins, responses, sampled data, multirate, pencils.
+
+Also the responses of filtered loops (:mod:`lvctl.stability.filtered`). The vehicle's
+loops and the sign-off are :mod:`lvctl.signoff`; control design is :mod:`lvctl.design`.
+"""
 
 from lvctl._lazy import lazy_exports
 
@@ -16,6 +20,9 @@ _EXPORTS = {
     "zoh_discretise": "sampled",
     "freqresp_batch": "freqresp",
     "freqresp_systems": "freqresp",
+    "closed_loop_stable": "filtered",
+    "filter_response": "filtered",
+    "loop_at_actuator": "filtered",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 

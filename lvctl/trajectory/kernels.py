@@ -8,7 +8,7 @@ Jacobian and Hessian from them with constant linear maps).
 
 Every number of the vehicle and the wind is a run-time input of these kernels: the
 model constants and lift-off mass, the wind profile and the Mach table, both as
-padded Hermite tables (:mod:`lvctl.models.tables`). The generated code therefore
+padded Hermite tables (:mod:`lvctl.core.tables`). The generated code therefore
 depends only on the *structure*: the atmosphere form, the table capacities (512 wind
 rows, 64 Mach rows; a longer table doubles its capacity until it fits) and the CasADi
 version. One library serves every vehicle and every wind of that structure: a new wind
@@ -46,7 +46,7 @@ import casadi as ca
 import numpy as np
 
 from lvctl.models.ascent import CONSTANT_NAMES, AscentFunctions
-from lvctl.models.tables import capacity_for, hermite_locate, hermite_local
+from lvctl.core.tables import capacity_for, hermite_locate, hermite_local
 from lvctl.trajectory.kernel_cache import (
     cache_dir,
     compile_library,
@@ -104,7 +104,7 @@ class KernelStructure:
 def _source_digest() -> str:
     """SHA-256 of the source of every module the kernels' definition depends on."""
     h = hashlib.sha256()
-    for name in ("lvctl.models.ascent_core", "lvctl.models.tables", "lvctl.trajectory.phases",
+    for name in ("lvctl.models.ascent_core", "lvctl.core.tables", "lvctl.trajectory.phases",
                  "lvctl.trajectory.warmstart", __name__):  # all imported by this module
         h.update(Path(sys.modules[name].__file__).read_bytes())
     return h.hexdigest()

@@ -2,19 +2,15 @@
 
 from lvctl.vehicle.io import dump_vehicle, load_vehicle, vehicle_from_mapping, vehicle_to_toml
 from lvctl.vehicle.mission import Mission, NominalTrajectory, Target
+from lvctl.vehicle.equipment import Actuator, LoadStation, RateBlend, Sensors, Slosh
 from lvctl.vehicle.schema import (
-    Actuator,
     Aero,
     Beam,
     BeamMass,
     DistributedAero,
     Geometry,
-    LoadStation,
     MassTable,
     ModeTable,
-    RateBlend,
-    Sensors,
-    Slosh,
     Stage,
     Structure,
     Throttle,

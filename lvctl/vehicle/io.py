@@ -9,6 +9,7 @@ from pathlib import Path
 
 import tomli_w
 
+from lvctl.data import vehicle_path
 from lvctl.errors import VehicleError
 from lvctl.io.atomic import atomic_write
 from lvctl.vehicle._reader import Problems, read_dataclass, to_mapping
@@ -51,11 +52,9 @@ def load_vehicle(path: str | os.PathLike) -> Vehicle:
         The file is missing, is not valid TOML (the message gives the line), or
         describes an invalid vehicle (every problem is listed).
     """
-    from lvctl import examples
-
     p = Path(path)
-    if not p.exists() and str(path) in examples.names():
-        p = examples.path(str(path))
+    if not p.exists() and vehicle_path(str(path)) is not None:
+        p = vehicle_path(str(path))
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:

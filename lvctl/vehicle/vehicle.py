@@ -8,14 +8,11 @@ import numpy as np
 
 from lvctl.vehicle._reader import Problems, fmt_value
 from lvctl.vehicle.mission import Mission, NominalTrajectory
+from lvctl.vehicle.equipment import Actuator, LoadStation, Sensors, Slosh
 from lvctl.vehicle.schema import (
     G0_M_S2,
-    Actuator,
     Aero,
     Geometry,
-    LoadStation,
-    Sensors,
-    Slosh,
     Stage,
     Structure,
 )

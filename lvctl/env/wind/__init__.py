@@ -2,7 +2,7 @@
 
 Sign convention: ``WindProfile.wind_m_s`` is the horizontal wind component in
 the flight plane of the launch azimuth, positive **uprange** (a headwind); its
-component along ``+z`` of REFERENCE.md section 1 is ``wind_m_s * sin(gamma)``
+component along ``+z`` of docs/conventions.md is ``wind_m_s * sin(gamma)``
 and ``alpha_w = w / V``. See :mod:`lvctl.env.wind.profile` and ``docs/wind.md``.
 """
 

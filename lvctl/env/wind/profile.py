@@ -5,7 +5,7 @@ Sign convention (fixed for all of :mod:`lvctl.env.wind`)
 The flight plane is the vertical plane containing the launch azimuth ``A``
 (degrees clockwise from north). A vehicle pitching over downrange toward ``A``
 with flight-path angle ``gamma`` (from the local horizontal) has the lateral axis
-``+z`` of REFERENCE.md section 1 pointing *up and back*: ``theta > 0`` turns the
+``+z`` of docs/conventions.md pointing *up and back*: ``theta > 0`` turns the
 nose toward ``+z``, and ``theta`` is measured from the local horizontal, so
 ``+z = (-sin gamma, cos gamma)`` in (downrange, up) coordinates. The horizontal
 projection of ``+z`` therefore points **uprange**, opposite the launch azimuth.

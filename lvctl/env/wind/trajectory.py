@@ -21,7 +21,7 @@ class WindAlongTrajectory:
     t_s : ndarray
         Times.
     w_m_s : ndarray
-        Wind component along ``+z`` (REFERENCE.md section 1).
+        Wind component along ``+z`` (docs/conventions.md).
     alpha_w_rad : ndarray
         ``w / V``.
     alpha_w_dot_rad_s : ndarray

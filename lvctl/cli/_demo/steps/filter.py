@@ -11,7 +11,7 @@ def bending_filter(ctx: Context) -> StepResult:
     """Read the designed filter, implement it digitally, report its accuracy and plot it."""
     from lvctl import examples
     from lvctl.filters import bilinear, difference_equation, digital_accuracy
-    from lvctl.filters.io import read_filter, write_filter
+    from lvctl.design.filter_file import read_filter, write_filter
     from lvctl.plot.common import save_figure
     from lvctl.plot.filters import filter_bode_figure
 

@@ -15,7 +15,7 @@ def loads(ctx: Context) -> StepResult:
     from lvctl.io import write_table
     from lvctl.loads import load_model, percentile_loads, simulate_batch, station_envelope
     from lvctl.plot.loads import plot_envelope, plot_exceedance
-    from lvctl.stability.loops import FilterSet
+    from lvctl.signoff.vehicle_loops import FilterSet
 
     v = ctx.products["vehicle"]
     ff = ctx.products.get("filter_file")

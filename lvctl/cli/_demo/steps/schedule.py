@@ -18,7 +18,7 @@ def schedule(ctx: Context) -> StepResult:
     """
     from lvctl import examples
     from lvctl.autopilot import design_schedule, rigid_coefficients
-    from lvctl.filters.io import read_filter
+    from lvctl.design.filter_file import read_filter
     from lvctl.plot.autopilot import plot_schedule
 
     v = ctx.products["vehicle"]

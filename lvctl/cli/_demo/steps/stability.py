@@ -13,7 +13,7 @@ __all__ = ["stability"]
 
 def stability(ctx: Context) -> StepResult:
     """Sign off the sampled-data loop at slices; the multirate guidance loop after max q."""
-    from lvctl.stability.signoff_run import write_report
+    from lvctl.report.signoff import write_report
 
     v = ctx.products["vehicle"]
     sched = ctx.products["schedule"]
@@ -82,9 +82,9 @@ def _rows(so, label):
 
 def _signoff(ctx: Context, v, ff, sched, t, traj):
     """Sign-off of a design on ``v`` at slices ``t``, with the cases it is signed off on."""
-    from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, design_cases
-    from lvctl.stability.signoff_guidance import DriftGuidance
-    from lvctl.stability.signoff_run import vehicle_signoff
+    from lvctl.design.templates import DEFAULT_DISPERSIONS, design_cases
+    from lvctl.signoff.guidance import DriftGuidance
+    from lvctl.signoff.run import vehicle_signoff
 
     tg = ff.schedule
     wg = tg.guidance_omega_rad_s if tg is not None and tg.guidance_omega_rad_s else 0.1
@@ -98,7 +98,7 @@ def _signoff(ctx: Context, v, ff, sched, t, traj):
 def _baffled(ctx: Context, v, t, traj):
     """Sign-off of the shipped baffled-tank design at its slosh damping (bundled vehicle)."""
     from lvctl import examples
-    from lvctl.filters.io import read_filter
+    from lvctl.design.filter_file import read_filter
     from lvctl.vehicle import with_slosh_damping
 
     if v.name != "saturn_v_class":

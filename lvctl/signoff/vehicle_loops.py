@@ -157,7 +157,7 @@ def _gain_matrix(gains, t_s: np.ndarray) -> np.ndarray:
 
 
 def _plant_parts(plant):
-    from lvctl.stability.signoff_loops import measurement_indices
+    from lvctl.signoff.loops import measurement_indices
 
     im, ib = measurement_indices(plant)
     if np.abs(plant.D[:, im, ib]).max() > 0:

@@ -1,9 +1,9 @@
 """Bending-filter search with the sign-off's own requirements as the objective.
 
-:func:`lvctl.filters.optimise_filter` scores a loop by the Ares-I style windows
+:func:`lvctl.design.optimise_filter` scores a loop by the Ares-I style windows
 (every crossover inside the rigid band with a signed phase margin, gain
 stabilisation outside the mode windows). The sign-off
-(:mod:`lvctl.stability.signoff`) instead accepts any crossover whose angular
+(:mod:`lvctl.signoff.slices`) instead accepts any crossover whose angular
 distance from -1 is at least the phase margin and any phase crossover with
 ``|GM|`` at least the gain margin, and requires exact closed-loop stability; a
 phase-stabilised slosh mode inside the rigid band is then admissible. This module
@@ -95,7 +95,8 @@ class _Scorer:
         self.Lw = Lw
 
     def slack(self, filt):
-        from lvctl.filters import bilinear, filter_response, realise
+        from lvctl.filters import bilinear, realise
+        from lvctl.stability.filtered import filter_response
 
         H = filter_response(filt, self.f, dt_s=self.dt)
         Hw = filter_response(filt, self.W.ravel(), dt_s=self.dt).reshape(self.W.shape)
@@ -148,7 +149,7 @@ def response_slack(L, Lw, req) -> np.ndarray:
         Loop response on an increasing frequency grid.
     Lw : ndarray, shape (n_loops, n_bending, n_window)
         Response on a fine grid about each bending mode.
-    req : lvctl.filters.Requirements
+    req : lvctl.signoff.Requirements
 
     Returns
     -------
@@ -195,7 +196,7 @@ def search_filter(loops, template, *, requirements=None, margin_target: float = 
     loops : sequence of SampledLoops
         One per dispersion (all at the same ``dt``).
     template : lvctl.filters.FilterTemplate
-    requirements : lvctl.filters.Requirements, optional
+    requirements : lvctl.signoff.Requirements, optional
     margin_target, lag_weight : float
         Objective ``-min(worst, target) + lag_weight * lag(0.15 Hz) / 90``.
     n_freq : int
@@ -211,8 +212,9 @@ def search_filter(loops, template, *, requirements=None, margin_target: float = 
     ----------
     Mori (1999), section 5; Jang et al. (Ares-I).
     """
-    from lvctl.filters import Requirements, filter_response
-    from lvctl.stability.signoff_loops import SampledLoops
+    from lvctl.signoff.requirements import Requirements
+    from lvctl.stability.filtered import filter_response
+    from lvctl.signoff.loops import SampledLoops
 
     req = Requirements() if requirements is None else requirements
     flat = []

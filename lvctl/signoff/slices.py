@@ -1,7 +1,7 @@
 """Stability sign-off of a flexible launch vehicle over flight time.
 
 For every time slice: the sampled-data loop broken at ``beta_cmd``
-(:func:`lvctl.stability.signoff_loops.sampled_loops`), its exact margins
+(:func:`lvctl.signoff.loops.sampled_loops`), its exact margins
 (:func:`lvctl.stability.margins`: every gain and phase crossover, delay and disk
 margins), the loop gain and phase at each bending and slosh peak (frequencies
 from the coupled plant's eigenvalues, peak located on a fine grid), and the
@@ -18,7 +18,7 @@ requirement checks:
   stabilised (loop phase at the peak inside ``phase_window_deg``), per ``policy``;
 * optionally a minimum delay margin and disk margin.
 
-The limits are :class:`lvctl.filters.Requirements` (issue 7 defaults: 6 dB, 30 deg,
+The limits are :class:`lvctl.signoff.Requirements` (issue 7 defaults: 6 dB, 30 deg,
 -6 dB, (-60, 60) deg). The rigid-body low- and high-frequency gain margins and the
 rigid phase margin are reported from the crossovers below ``rigid_fraction`` times
 the lowest bending frequency of the slice.
@@ -40,8 +40,8 @@ import numpy as np
 
 from lvctl.stability.freqresp import freqresp_batch
 from lvctl.stability.margins import loop_response, margins
-from lvctl.stability.signoff_checks import SignoffSpec, SliceMargins, check_slice
-from lvctl.stability.signoff_loops import SampledLoops
+from lvctl.signoff.checks import SignoffSpec, SliceMargins, check_slice
+from lvctl.signoff.loops import SampledLoops
 
 __all__ = ["SignoffSpec", "SliceMargins", "SignoffResult", "slice_margins", "check_slice"]
 
@@ -185,7 +185,7 @@ def slice_margins(
     Parameters
     ----------
     loops : SampledLoops
-        From :func:`~lvctl.stability.signoff_loops.sampled_loops`.
+        From :func:`~lvctl.signoff.loops.sampled_loops`.
     spec : SignoffSpec, optional
         Requirements (defaults of issue 7).
     freq_hz : ndarray, optional

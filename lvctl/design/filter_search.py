@@ -3,7 +3,7 @@
 Given SISO loops broken at the actuator command (``1 + L = 0``), one per time
 slice and dispersion, each with its rigid-body band and bending-mode windows,
 choose the parameters of a filter template so that the worst normalised
-requirement slack (:mod:`lvctl.filters.requirements`) over every loop is as
+requirement slack (:mod:`lvctl.signoff.requirements`) over every loop is as
 large as possible, up to ``margin_target``, and, among filters reaching it, the
 phase lag of the filter at the rigid-body crossover is least:
 
@@ -34,9 +34,9 @@ import scipy.optimize
 
 from lvctl.errors import InputError
 from lvctl.filters.digital import bilinear, realise
-from lvctl.filters.loops import closed_loop_stable, filter_response
+from lvctl.stability.filtered import closed_loop_stable, filter_response
 from lvctl.filters.prototypes import cascade, lead_lag, low_pass_1, low_pass_2, notch
-from lvctl.filters.requirements import LoopMargins, MarginEvaluator, ModeWindow, Requirements
+from lvctl.signoff.requirements import LoopMargins, MarginEvaluator, ModeWindow, Requirements
 from lvctl.stability.freqresp import freqresp_systems
 
 __all__ = [
@@ -108,7 +108,7 @@ class FilterTemplate:
         Continuous SISO filter from keyword parameters.
     name : str
     sections : callable, optional
-        ``sections(params) -> tuple of lvctl.filters.io.FilterSection``: the same
+        ``sections(params) -> tuple of lvctl.design.filter_file.FilterSection``: the same
         cascade as filter-file sections (for writing the designed filter).
     """
 
@@ -126,7 +126,7 @@ class FilterTemplate:
         ----------
         params : sequence of FilterParam
         sections : callable
-            ``sections(params) -> tuple of lvctl.filters.io.FilterSection``.
+            ``sections(params) -> tuple of lvctl.design.filter_file.FilterSection``.
         name : str
 
         Returns

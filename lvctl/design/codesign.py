@@ -9,7 +9,7 @@ inside the rigid band move with the rate gain. The schedule's design targets
 piecewise linear between knots) are therefore searched together with the forward
 bending filter (a :class:`lvctl.filters.FilterTemplate`) and, optionally, the corner
 of the accelerometer low-pass, against the sign-off's own checks
-(:func:`lvctl.stability.signoff_optimise.response_slack` and exact closed-loop
+(:func:`lvctl.design.search.response_slack` and exact closed-loop
 stability) on every slice of every dispersion.
 
 For speed the exact ZOH plants are discretised once and their responses from
@@ -31,7 +31,7 @@ import scipy.optimize
 
 from lvctl.errors import InputError
 from lvctl.stability.freqresp import freqresp_batch
-from lvctl.stability.signoff_loops import (
+from lvctl.signoff.loops import (
     MEASUREMENTS,
     close_law,
     controller,
@@ -39,8 +39,8 @@ from lvctl.stability.signoff_loops import (
     discrete_plants,
     plant_modes,
 )
-from lvctl.stability.codesign_space import CodesignResult, CodesignSpace
-from lvctl.stability.signoff_optimise import response_slack, worst_root
+from lvctl.design.codesign_space import CodesignResult, CodesignSpace
+from lvctl.design.search import response_slack, worst_root
 
 __all__ = ["CodesignSpace", "CodesignResult", "CodesignProblem", "codesign"]
 
@@ -74,7 +74,7 @@ class _Tables:
 
 
 def _response(filt, freq, dt):
-    from lvctl.filters import filter_response
+    from lvctl.stability.filtered import filter_response
 
     freq = np.asarray(freq, dtype=float)
     if filt is None:
@@ -95,8 +95,8 @@ class CodesignProblem:
                  dispersions: Sequence | None = None, channel_filters: dict | None = None,
                  sample_time_s: float = 0.025, requirements=None, n_freq: int = 1200):
         from lvctl.autopilot import rigid_coefficients
-        from lvctl.filters import Requirements
-        from lvctl.stability.signoff_design import DEFAULT_DISPERSIONS, dispersed_plants
+        from lvctl.signoff.requirements import Requirements
+        from lvctl.design.templates import DEFAULT_DISPERSIONS, dispersed_plants
 
         if vehicle.nominal is None:
             raise InputError(f"codesign: vehicle {vehicle.name!r} has no nominal trajectory")
@@ -240,19 +240,19 @@ def codesign(
     t_s : array_like
         Design slices.
     template : lvctl.filters.FilterTemplate
-        Forward bending filter (e.g. :func:`~lvctl.stability.signoff_design.saturn_template`).
+        Forward bending filter (e.g. :func:`~lvctl.design.templates.saturn_template`).
     space : CodesignSpace
     law : str
         Control law of :func:`lvctl.autopilot.design_gains`.
     accelerometer_station_m : float, optional
         Default: the vehicle's accelerometer for the laws that use one.
     dispersions : sequence of Dispersion, optional
-        Default :data:`~lvctl.stability.signoff_design.DEFAULT_DISPERSIONS`.
+        Default :data:`~lvctl.design.templates.DEFAULT_DISPERSIONS`.
     channel_filters : dict, optional
         Fixed per-measurement filters (the accelerometer's is replaced when
         ``space.accel_corner_bounds_hz`` is set).
     sample_time_s : float
-    requirements : lvctl.filters.Requirements, optional
+    requirements : lvctl.signoff.Requirements, optional
     margin_target, lag_weight : float
         Objective ``-min(worst slack, target) + lag_weight * lag(0.15 Hz) / 90``.
     n_freq : int

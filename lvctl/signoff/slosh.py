@@ -6,7 +6,7 @@ damped slosh mode draws a circle in the Nyquist plane whose diameter grows as
 with it. When no schedule and filter meet the margins with the tanks' own damping,
 the requirement flows down to the tanks (baffles). This module finds, for a fixed
 design, the least slosh damping ratio (the same in every tank) at which the full
-sign-off (:func:`lvctl.stability.signoff_run.vehicle_signoff`: every slice, every
+sign-off (:func:`lvctl.signoff.run.vehicle_signoff`: every slice, every
 dispersion, the guidance loop) passes, by bisection in ``log(zeta)``.
 
 References
@@ -81,7 +81,7 @@ def slosh_damping_requirement(vehicle, gains, t_s, *, lower: float = 0.002,
     progress : bool
         Print each evaluation.
     **signoff
-        Options of :func:`lvctl.stability.signoff_run.vehicle_signoff` (``filter``,
+        Options of :func:`lvctl.signoff.run.vehicle_signoff` (``filter``,
         ``channel_filters``, ``dispersions``, ``spec``, ``guidance``, ...).
 
     Returns
@@ -103,7 +103,7 @@ def slosh_damping_requirement(vehicle, gains, t_s, *, lower: float = 0.002,
     ----------
     Sleeper (1966), p. 17; Abramson (1966), NASA SP-106, chapter 4.
     """
-    from lvctl.stability.signoff_run import vehicle_signoff
+    from lvctl.signoff.run import vehicle_signoff
     from lvctl.vehicle import with_slosh_damping
 
     lo, hi = float(lower), float(upper)

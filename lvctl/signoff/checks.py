@@ -1,7 +1,7 @@
 """Requirement checks of one slice of the stability sign-off.
 
-The limits are :class:`lvctl.filters.Requirements` (issue 7 defaults); see
-:mod:`lvctl.stability.signoff` for what is checked and why.
+The limits are :class:`lvctl.signoff.Requirements` (issue 7 defaults); see
+:mod:`lvctl.signoff.slices` for what is checked and why.
 
 References
 ----------
@@ -29,7 +29,7 @@ class SignoffSpec:
 
     Attributes
     ----------
-    requirements : lvctl.filters.Requirements
+    requirements : lvctl.signoff.Requirements
         Gain / phase margins and mode stabilisation limits.
     bending_policy : {"either", "gain", "phase"}
         Accepted stabilisation of each bending mode.
@@ -60,7 +60,7 @@ class SignoffSpec:
 
     def __post_init__(self):
         if self.requirements is None:
-            from lvctl.filters import Requirements
+            from lvctl.signoff.requirements import Requirements
 
             object.__setattr__(self, "requirements", Requirements())
         if self.bending_policy not in _POLICIES:

@@ -11,7 +11,7 @@ the attitude and rate gains is ``L = a0 theta_m/beta_c + a1 rate_m/beta_c``
 (closed-loop characteristic equation ``1 + L = 0`` for
 ``beta_c = -(a0 theta_m + a1 rate_m)``).
 
-The numbers are plausible Saturn V class values (REFERENCE.md section 10:
+The numbers are plausible Saturn V class values (docs/conventions.md0:
 first bending mode about 1.2 Hz, structural damping 0.01, slosh about 0.4 Hz,
 engine lag ``K_r = 20 /s``), not a reproduction of any published vehicle.
 
@@ -296,14 +296,14 @@ def synthetic_design_loops(
 
     Returns
     -------
-    list of lvctl.filters.optimise.FrozenLoop
+    list of lvctl.design.filter_search.FrozenLoop
 
     References
     ----------
     Mori (1999), section 5 (25 ms control period); Jang et al. (dispersions).
     """
-    from lvctl.filters.optimise import FrozenLoop
-    from lvctl.filters.requirements import ModeWindow
+    from lvctl.design.filter_search import FrozenLoop
+    from lvctl.signoff.requirements import ModeWindow
 
     out = []
     for t, d, v in synthetic_family(n_slices, dispersions=dispersions, base=base,

@@ -274,8 +274,8 @@ class FilterFile:
                 for m, s in self.channels.items() if s}
 
     def filter_set(self):
-        """The filters as a :class:`lvctl.stability.loops.FilterSet` (continuous)."""
-        from lvctl.stability.loops import FilterSet
+        """The filters as a :class:`lvctl.signoff.vehicle_loops.FilterSet` (continuous)."""
+        from lvctl.signoff.vehicle_loops import FilterSet
 
         ch = self.channel_filters()
         unknown = sorted(set(ch) - {"theta_gyro", "q_gyro", "a_acc", "alpha"})

@@ -4,7 +4,7 @@ With the rate gyros blended against the first bending mode
 (:func:`lvctl.models.null_mode_blend`) the mode reaches the loop only through the
 attitude gyro and arrives inside the phase window, so the filter no longer has to lag
 it by 100-200 deg (the resonant low-pass of
-:func:`~lvctl.stability.signoff_design.saturn_template`). What remains is to
+:func:`~lvctl.design.templates.saturn_template`). What remains is to
 gain-stabilise the higher modes and the actuator resonance: a second-order low-pass,
 two notches and one lead/lag section near the rigid crossover.
 
@@ -32,7 +32,7 @@ def gain_template():
     ----------
     Mori (1999), section 5.
     """
-    from lvctl.filters import FilterParam, FilterTemplate
+    from lvctl.design.filter_search import FilterParam, FilterTemplate
 
     params = (
         FilterParam("lp_hz", 1.2, 9.0), FilterParam("lp_damping", 0.2, 1.0),
@@ -57,11 +57,11 @@ def gain_sections(params: dict) -> tuple:
 
     Returns
     -------
-    tuple of lvctl.filters.io.FilterSection
+    tuple of lvctl.design.filter_file.FilterSection
         Same cascade as the template's ``build``.
     """
-    from lvctl.filters.io import FilterSection
-    from lvctl.stability.signoff_design import lead_lag_sections
+    from lvctl.design.filter_file import FilterSection
+    from lvctl.design.templates import lead_lag_sections
 
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("low_pass_2", {"freq_hz": p["lp_hz"], "damping": p["lp_damping"]})]

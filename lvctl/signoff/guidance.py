@@ -39,7 +39,7 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.stability.multirate import multirate_closed_loop
-from lvctl.stability.signoff_loops import MEASUREMENTS, controller, digital_filter, gain_matrix
+from lvctl.signoff.loops import MEASUREMENTS, controller, digital_filter, gain_matrix
 
 __all__ = ["DriftGuidance", "GuidanceSlice", "inner_controller", "guidance_law",
            "guidance_signoff"]
@@ -200,7 +200,7 @@ def guidance_signoff(
     sample_time_s : float
         Control period ``T_c``.
     filter, channel_filters, prewarp_hz :
-        As for :func:`~lvctl.stability.signoff_loops.sampled_loops`.
+        As for :func:`~lvctl.signoff.loops.sampled_loops`.
     delay_s : float
         Inner computation delay.
     computation_delay : bool

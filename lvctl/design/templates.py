@@ -3,7 +3,7 @@
 Builds the frozen-time sampled-data loops of a vehicle (exact ZOH plant at
 ``T_c``, digital channel filters, the gain schedule) for every slice and every
 dispersion of the structural, slosh and aerodynamic data, and hands them to
-:func:`lvctl.filters.optimise_filter`, which chooses the forward-path filter
+:func:`lvctl.design.optimise_filter`, which chooses the forward-path filter
 (implemented by the bilinear transform, so the warping is part of the design).
 
 A dispersion scales the slice data of :func:`lvctl.models.slice_data` before the
@@ -20,104 +20,18 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from lvctl.errors import InputError
-from lvctl.stability.signoff_loops import SampledLoops, sampled_loops
+from lvctl.signoff.dispersions import DEFAULT_DISPERSIONS, Dispersion, with_blend_errors
+from lvctl.signoff.loops import SampledLoops, sampled_loops
 
 __all__ = ["Dispersion", "DEFAULT_DISPERSIONS", "with_blend_errors", "design_cases",
            "dispersed_plants", "design_windows", "design_loops", "saturn_template",
            "saturn_sections", "allpass_template", "allpass_sections", "lead_lag_sections",
            "design_bending_filter"]
-
-
-@dataclass(frozen=True)
-class Dispersion:
-    """Multiplicative dispersion of the slice data.
-
-    Attributes
-    ----------
-    name : str
-    bending_freq, bending_damping, slosh_freq, slosh_damping, aero : float
-        Scale factors (1: nominal).
-    blend_weight : float
-        Scale of the weight of a blended second rate gyro (the weights were computed
-        from mode slopes that are themselves uncertain); no effect with one gyro.
-    """
-
-    name: str
-    bending_freq: float = 1.0
-    bending_damping: float = 1.0
-    slosh_freq: float = 1.0
-    slosh_damping: float = 1.0
-    aero: float = 1.0
-    blend_weight: float = 1.0
-
-    def __post_init__(self):
-        for f in dataclasses.fields(self)[1:]:
-            v = getattr(self, f.name)
-            if not (np.isfinite(v) and v > 0):
-                raise InputError(f"Dispersion {self.name!r}: {f.name}={v!r} must be > 0")
-
-    def apply(self, sd):
-        """Scaled copy of a :class:`lvctl.models.SliceData`."""
-        rate = sd.dphi_rate
-        if self.blend_weight != 1.0 and sd.rate_blend_slopes is not None:
-            s1, s2, w = sd.rate_blend_slopes
-            wk = (self.blend_weight * w)[:, None]
-            rate = (1.0 - wk) * s1 + wk * s2
-        return dataclasses.replace(
-            sd, dphi_rate=rate,
-            mode_omega_rad_s=sd.mode_omega_rad_s * self.bending_freq,
-            mode_damping=sd.mode_damping * self.bending_damping,
-            slosh_omega_rad_s=sd.slosh_omega_rad_s * self.slosh_freq,
-            slosh_damping=sd.slosh_damping * self.slosh_damping,
-            normal_force_slope_N=sd.normal_force_slope_N * self.aero,
-            mode_aero_N=sd.mode_aero_N * self.aero,
-            load_aero_Nm=sd.load_aero_Nm * self.aero,
-        )
-
-
-#: Nominal and two corner cases: bending frequency -/+15 %, half the structural
-#: damping, slosh frequency -/+10 %, aerodynamic normal force +/-10 %.
-DEFAULT_DISPERSIONS = (
-    Dispersion("nominal"),
-    Dispersion("low", bending_freq=0.85, bending_damping=0.5, slosh_freq=0.9, aero=1.1),
-    Dispersion("high", bending_freq=1.15, bending_damping=0.5, slosh_freq=1.1, aero=0.9),
-)
-
-
-def with_blend_errors(dispersions, error: float) -> tuple:
-    """Each case also with the blend weights scaled by ``1 - error`` and ``1 + error``.
-
-    Parameters
-    ----------
-    dispersions : sequence of Dispersion
-    error : float
-        Relative error of the rate-gyro blend weights, in ``[0, 1)``; 0 returns the
-        cases unchanged.
-
-    Returns
-    -------
-    tuple of Dispersion
-        The cases, then ``<name>_w-`` and ``<name>_w+`` of each (3 x as many).
-    """
-    e = float(error)
-    if not (np.isfinite(e) and 0.0 <= e < 1.0):
-        raise InputError(f"blend error = {error!r}: must lie in [0, 1)")
-    base = tuple(dispersions)
-    if e == 0.0:
-        return base
-    out = list(base)
-    for d in base:
-        for tag, k in (("w-", 1.0 - e), ("w+", 1.0 + e)):
-            out.append(dataclasses.replace(d, name=f"{d.name}_{tag}",
-                                           blend_weight=d.blend_weight * k))
-    return tuple(out)
 
 
 def design_cases(filter_file, dispersions, *, blend_error: float | None = None) -> tuple:
@@ -129,7 +43,7 @@ def design_cases(filter_file, dispersions, *, blend_error: float | None = None) 
 
     Parameters
     ----------
-    filter_file : lvctl.filters.io.FilterFile or None
+    filter_file : lvctl.design.filter_file.FilterFile or None
     dispersions : sequence of Dispersion
     blend_error : float, optional
 
@@ -176,7 +90,7 @@ def design_windows(loops: SampledLoops, k: int, *, width: float = 0.12, slosh: b
     A lightly damped mode keeps ``|L| > 1`` within about ``zeta 10^(peak_db/20)`` of its
     frequency, so a phase-stabilised mode of +20 dB at 1 % damping needs +/- 10 %.
     """
-    from lvctl.filters import ModeWindow
+    from lvctl.signoff.requirements import ModeWindow
 
     nyq = 0.5 / loops.dt
     out = []
@@ -211,7 +125,7 @@ def design_loops(plants: dict, gains, *, sample_time_s: float = 0.025, delay_s: 
     -------
     list of FrozenLoop
     """
-    from lvctl.filters import FrozenLoop
+    from lvctl.design.filter_search import FrozenLoop
 
     out = []
     names = None
@@ -249,7 +163,7 @@ def saturn_template(*, second_lead: bool = False):
     -------
     lvctl.filters.FilterTemplate
     """
-    from lvctl.filters import FilterParam, FilterTemplate
+    from lvctl.design.filter_search import FilterParam, FilterTemplate
 
     params = [
         FilterParam("low_pass_hz", 0.5, 1.5), FilterParam("damping", 0.1, 0.8),
@@ -287,7 +201,7 @@ def allpass_template():
     ----------
     Mori (1999), section 5 (phase stabilisation of the first bending mode).
     """
-    from lvctl.filters import FilterParam, FilterTemplate
+    from lvctl.design.filter_search import FilterParam, FilterTemplate
 
     params = (
         FilterParam("ap_hz", 0.5, 2.5), FilterParam("ap_damping", 0.15, 1.2),
@@ -310,9 +224,9 @@ def allpass_sections(params: dict) -> tuple:
 
     Returns
     -------
-    tuple of lvctl.filters.io.FilterSection
+    tuple of lvctl.design.filter_file.FilterSection
     """
-    from lvctl.filters.io import FilterSection
+    from lvctl.design.filter_file import FilterSection
 
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("biquad", {"zero_hz": p["ap_hz"], "zero_damping": -p["ap_damping"],
@@ -356,7 +270,7 @@ def design_bending_filter(
     sample_time_s, delay_s : float
     n_modes : int, optional
     rigid_band_hz : float
-    requirements : lvctl.filters.Requirements, optional
+    requirements : lvctl.signoff.Requirements, optional
     maxiter, popsize, seed : int
         Differential-evolution settings.
 
@@ -368,7 +282,7 @@ def design_bending_filter(
     ----------
     Jang et al. (Ares-I); Mori (1999), section 5, eq. 26.
     """
-    from lvctl.filters import optimise_filter
+    from lvctl.design.filter_search import optimise_filter
 
     plants = dispersed_plants(vehicle, t_s, dispersions=dispersions, n_modes=n_modes)
     loops = design_loops(plants, gains, sample_time_s=sample_time_s, delay_s=delay_s,
@@ -388,10 +302,10 @@ def saturn_sections(params: dict) -> tuple:
 
     Returns
     -------
-    tuple of lvctl.filters.io.FilterSection
+    tuple of lvctl.design.filter_file.FilterSection
         Same cascade as the template's ``build``.
     """
-    from lvctl.filters.io import FilterSection
+    from lvctl.design.filter_file import FilterSection
 
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("low_pass_2", {"freq_hz": p["low_pass_hz"], "damping": p["damping"]}),
@@ -414,9 +328,9 @@ def lead_lag_sections(p: dict, keys=("lead", "lead2")) -> tuple:
 
     Returns
     -------
-    tuple of lvctl.filters.io.FilterSection
+    tuple of lvctl.design.filter_file.FilterSection
     """
-    from lvctl.filters.io import FilterSection
+    from lvctl.design.filter_file import FilterSection
 
     return tuple(FilterSection("lead_lag", {"max_phase_deg": p[f"{k}_deg"],
                                             "at_hz": p[f"{k}_hz"]})

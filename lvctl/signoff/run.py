@@ -2,9 +2,9 @@
 
 :func:`vehicle_signoff` linearises the vehicle at ``n`` slices, forms the sampled
 loops with the schedule and filters, checks every slice
-(:func:`lvctl.stability.signoff.slice_margins`) and, at the slices above the
+(:func:`lvctl.signoff.slices.slice_margins`) and, at the slices above the
 atmosphere (dynamic pressure below ``guidance_q_Pa`` after max q), the multirate
-guidance loop (:mod:`lvctl.stability.signoff_guidance`). :func:`write_report`
+guidance loop (:mod:`lvctl.signoff.guidance`). :func:`lvctl.report.signoff.write_report`
 writes the margin tables and the Bode / Nyquist / Nichols plots coloured by
 flight time.
 
@@ -15,20 +15,18 @@ References
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from lvctl.errors import InputError
-from lvctl.stability.signoff import SignoffResult, SignoffSpec, slice_margins
-from lvctl.stability.signoff_guidance import DriftGuidance, guidance_signoff
-from lvctl.stability.signoff_loops import sampled_loops
+from lvctl.signoff.slices import SignoffResult, SignoffSpec, slice_margins
+from lvctl.signoff.guidance import DriftGuidance, guidance_signoff
+from lvctl.signoff.loops import sampled_loops
 
 _DEFAULT_GUIDANCE = DriftGuidance()
 
-__all__ = ["VehicleSignoff", "vehicle_signoff", "guidance_failures", "write_report"]
+__all__ = ["VehicleSignoff", "vehicle_signoff", "guidance_failures", "summary_text"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,13 +107,13 @@ def vehicle_signoff(
     t_s : array_like
         Slice times (within the trajectory).
     filter, channel_filters, sample_time_s, delay_s, prewarp_hz :
-        As for :func:`~lvctl.stability.signoff_loops.sampled_loops`.
+        As for :func:`~lvctl.signoff.loops.sampled_loops`.
     n_modes : int, optional
         Bending modes kept (default: the vehicle's).
     slosh : bool
         Keep the slosh masses.
     dispersions : sequence of Dispersion, optional
-        Also sign off these cases (:mod:`lvctl.stability.signoff_design`); default
+        Also sign off these cases (:mod:`lvctl.design.templates`); default
         nominal only.
     spec : SignoffSpec, optional
     guidance : DriftGuidance or None
@@ -141,7 +139,7 @@ def vehicle_signoff(
         raise InputError(f"vehicle_signoff: slice times {t_s!r} must be finite")
     sd = slice_data(vehicle, t, n_modes=n_modes, slosh=slosh, loads=False,
                     trajectory=trajectory)
-    from lvctl.stability.signoff_design import Dispersion
+    from lvctl.signoff.dispersions import Dispersion
 
     cases = [Dispersion("nominal")] + [d for d in (dispersions or ()) if d.name != "nominal"]
     control = {}
@@ -166,7 +164,7 @@ def vehicle_signoff(
 
 
 def _gains_at(gains, t):
-    from lvctl.stability.signoff_loops import gain_matrix
+    from lvctl.signoff.loops import gain_matrix
 
     return gain_matrix(gains, t)
 
@@ -187,73 +185,6 @@ def _take(sd, idx):
                 if isinstance(getattr(v, g.name), np.ndarray)
                 and getattr(v, g.name).shape[:1] == (n,)})
     return dataclasses.replace(sd, **kw)
-
-
-def _guidance_table(so: VehicleSignoff) -> dict:
-    G = so.guidance
-
-    def first(pairs, i):
-        return pairs[0][i] if pairs else math.nan
-
-    return {
-        "time_s": [g.t_s for g in G], "spectral_radius": [g.spectral_radius for g in G],
-        "stable": [float(g.stable) for g in G], "min_abs_gm_db": [g.min_abs_gm_db for g in G],
-        "gm_hz": [first(sorted(g.gm_db, key=lambda x: abs(x[1])), 0) for g in G],
-        "min_pm_deg": [g.min_pm_deg for g in G],
-        "pm_hz": [first(sorted(g.pm_deg, key=lambda x: abs(x[1])), 0) for g in G],
-        "k_z_rad_per_m": [g.k_z for g in G], "k_v_rad_s_per_m": [g.k_v for g in G],
-    }
-
-
-def write_report(so: VehicleSignoff, directory, *, plots: bool = True) -> list[Path]:
-    """Write margin tables (CSV), guidance table, plots and a summary into ``directory``.
-
-    Files: ``margins_<case>.csv`` per case, ``guidance.csv`` (if run),
-    ``bode.png``, ``nyquist.png``, ``nichols.png`` (nominal case, coloured by flight
-    time), ``summary.txt``. Written atomically (the folder is swapped in at the end).
-
-    Parameters
-    ----------
-    so : VehicleSignoff
-    directory : path-like
-    plots : bool
-
-    Returns
-    -------
-    list of pathlib.Path
-        Files written (in the final folder).
-    """
-    from lvctl.io import atomic_write_dir, write_table
-
-    names = []
-    with atomic_write_dir(directory) as tmp:
-        for label, r in so.control.items():
-            r.to_csv(tmp / f"margins_{label}.csv")
-            names.append(f"margins_{label}.csv")
-        if so.guidance:
-            gl = so.guidance_law
-            gt = {k: np.nan_to_num(np.asarray(v, dtype=float), nan=-1.0, posinf=999.0,
-                                   neginf=-999.0) for k, v in _guidance_table(so).items()}
-            write_table(tmp / "guidance.csv", gt, comment="lvctl guidance loop",
-                        meta={"law": "drift guidance theta_c = -(k_z z + k_v z_dot)",
-                              "T_g_s": so.guidance[0].result.T_g, "N": gl.n_ratio,
-                              "omega_rad_s": gl.omega_rad_s, "damping": gl.damping,
-                              "missing": "margin 999 (no crossover), frequency -1"})
-            names.append("guidance.csv")
-        if plots:
-            from lvctl.plot import save_figure
-            from lvctl.plot.stability import bode_figure, nichols_figure, nyquist_figure
-
-            r = so.nominal
-            for nm, fn in (("bode", bode_figure), ("nyquist", nyquist_figure),
-                           ("nichols", nichols_figure)):
-                fig = fn(list(r.response), freq_hz=r.freq_hz, t_s=list(r.t_s),
-                         title=f"{nm.capitalize()}: loop at beta_cmd, T_c = {r.loops.dt:g} s")
-                save_figure(fig, tmp / f"{nm}.png")
-                names.append(f"{nm}.png")
-        (tmp / "summary.txt").write_text(summary_text(so))
-        names.append("summary.txt")
-    return [Path(directory) / n for n in names]
 
 
 def summary_text(so: VehicleSignoff) -> str:

@@ -1,11 +1,11 @@
 """Piecewise-cubic tables whose numbers are run-time inputs of CasADi functions.
 
-:func:`lvctl.models.interp.smooth_table` writes a table into the expression graph: one
+:func:`lvctl.core.interp.smooth_table` writes a table into the expression graph: one
 ``if_else`` piece per interval, the coefficients as constants. Generated as C, that
 code grows with the table (a 281-point wind made 12.9 MB of C) and changes with every
 number, so every new wind or vehicle compiled again. A :class:`HermiteTable` holds
 the same piecewise cubic in Hermite form (values ``y_j`` and slopes ``d_j`` at the
-breakpoints, exactly the piecewise cubic of :func:`~lvctl.models.interp.table_ppoly`)
+breakpoints, exactly the piecewise cubic of :func:`~lvctl.core.interp.table_ppoly`)
 and :func:`hermite_eval` evaluates it from *inputs*: the breakpoints, the Hermite
 data and the table's ends, padded to a fixed capacity. The evaluator's code does not
 depend on the numbers nor on the table's length (up to its capacity): finding the
@@ -34,7 +34,7 @@ import casadi as ca
 import numpy as np
 
 from lvctl.errors import InputError
-from lvctl.models.interp import table_ppoly
+from lvctl.core.interp import table_ppoly
 
 __all__ = ["HermiteTable", "hermite_table", "hermite_eval", "hermite_locate", "hermite_local",
            "capacity_for"]
@@ -112,7 +112,7 @@ class HermiteTable:
 
 def hermite_table(name: str, x, y, *, method: str = "pchip", bc: str = "not-a-knot",
                   extrapolate: str = "constant") -> HermiteTable:
-    """The piecewise cubic of :func:`lvctl.models.interp.table_ppoly` in Hermite form.
+    """The piecewise cubic of :func:`lvctl.core.interp.table_ppoly` in Hermite form.
 
     Parameters
     ----------
@@ -123,7 +123,7 @@ def hermite_table(name: str, x, y, *, method: str = "pchip", bc: str = "not-a-kn
     y : array_like, shape (n,) or (n, k)
         Values.
     method : {"cubic", "pchip", "makima"}
-        As :func:`~lvctl.models.interp.table_ppoly`.
+        As :func:`~lvctl.core.interp.table_ppoly`.
     bc : str
         End condition of ``"cubic"``.
     extrapolate : {"constant", "linear"}

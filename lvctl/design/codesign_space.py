@@ -1,6 +1,6 @@
 """Search space and result of the schedule + filter co-design.
 
-See :mod:`lvctl.stability.signoff_codesign`.
+See :mod:`lvctl.design.codesign`.
 
 References
 ----------
