@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from lvctl.io import write_table
+from lvctl.io import read_table, write_table
 from lvctl.models.ascent import ascent_model
 from lvctl.core.interp import smooth_table
 from lvctl.core.tables import hermite_table
@@ -189,11 +189,20 @@ def test_cold_cache_cli_optimise_pitch_with_a_new_wind(tmp_path):
     assert len(libs) == 1 and libs[0].with_suffix(".sha256").exists()
     assert not [p for p in (tmp_path / "cold").iterdir() if p.name.startswith(".")], \
         "no temporary build folder left"
-    # a second wind on the now warm cache: loads, compiles nothing
-    write_table(wind, {"altitude_m": alt, "wind_m_s": 0.5 * w})
+    # the same wind on the now warm cache: loads, compiles nothing, the same optimum
+    cold = read_table(tmp_path / "pitch.csv")
     run2 = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert run2.returncode == 0, run2.stderr
     assert "compiling" not in run2.stderr
+    warm = read_table(tmp_path / "pitch.csv")
+    for col in ("time_s", "altitude_m", "pitch_rate_cmd_deg_s", "mass_kg"):
+        a, b = np.asarray(cold[col]), np.asarray(warm[col])
+        assert np.max(np.abs(a - b)) <= 1e-9 * max(1.0, np.max(np.abs(a))), col
+    # a wind never seen: still nothing compiled
+    write_table(wind, {"altitude_m": alt, "wind_m_s": 0.5 * w})
+    run3 = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert run3.returncode == 0 and "compiling" not in run3.stderr, run3.stderr
+    assert len(list((tmp_path / "cold").glob("lvk_*.so"))) == 1
 
 
 @needs_cc

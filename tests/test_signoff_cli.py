@@ -125,10 +125,12 @@ def test_slosh_damping_option_and_the_filter_files_note(files, capsys):
               "--filter", str(baffled), "--modes", "0", "--slices", "2", "--no-plots",
               "--no-guidance"]
     main([*common, "--report", str(files / "sd1")])
-    out = capsys.readouterr().out
-    assert "designed for slosh damping 0.02" in out and "--slosh-damping 0.02" in out
+    cap = capsys.readouterr()
+    # notes go to standard error, results to standard output
+    assert "designed for slosh damping 0.02" in cap.err and "--slosh-damping 0.02" in cap.err
+    assert "designed for slosh damping" not in cap.out
     main([*common, "--slosh-damping", "0.02", "--report", str(files / "sd2")])
-    assert "designed for slosh damping" not in capsys.readouterr().out
+    assert "designed for slosh damping" not in capsys.readouterr().err
     rc = main([*common, "--slosh-damping", "0", "--report", str(files / "sd3")])
     assert rc == 2 and "slosh damping = 0.0" in capsys.readouterr().err
 
@@ -139,8 +141,9 @@ def test_blended_filter_flies_its_second_gyro_and_blend_errors(files, capsys):
     main(["stability", "saturn_v_class", "--schedule", str(files / "gains.csv"),
           "--filter", str(blended), "--modes", "1", "--slices", "2", "--no-plots",
           "--no-guidance", "--dispersions", "--report", str(rep)])
-    out = capsys.readouterr().out
-    assert "blends a second rate gyro at 25 m" in out
+    cap = capsys.readouterr()
+    out = cap.out
+    assert "blends a second rate gyro at 25 m" in cap.err, "a note, on standard error"
     for case in ("nominal", "low", "high", "nominal_w-", "high_w+"):
         assert f"case {case}:" in out and (rep / f"margins_{case}.csv").is_file(), case
     main(["stability", "saturn_v_class", "--schedule", str(files / "gains.csv"),
