@@ -19,7 +19,8 @@ import control
 import numpy as np
 
 from lvctl import examples
-from lvctl.models import flex_model_for, linear_models, pack_parameters, slice_data
+from lvctl.models import flex_model_for, linear_models, slice_data
+from lvctl.models.flex import pack_parameters
 
 
 def main(n_slices: int = 150, n_modes: int = 10) -> dict:

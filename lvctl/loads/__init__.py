@@ -28,7 +28,6 @@ axial loads tension positive, compression negative). See docs/loads.md.
 from lvctl._lazy import lazy_exports
 
 _EXPORTS = {
-    "chunk_bounds": "distributed",
     "Divergence": "divergence",
     "divergence": "divergence",
     "AMPLIFICATION_LIMIT": "divergence",
@@ -77,7 +76,7 @@ __all__ = [
     "equivalent_axial_load", "unit_compressive_load", "q_alpha", "envelope",
     "LoadModel", "load_model", "station_name", "with_stations",
     "LoadResult", "simulate_batch", "simulate_reference", "concat_results",
-    "simulate_ensemble", "chunk_bounds",
+    "simulate_ensemble",
     "PercentileLoads", "percentile_loads", "exceedance_curve", "exceedance_level",
     "rank_profiles", "StationEnvelope", "station_envelope",
     "spectral_response", "SpectralLoads", "spectral_loads", "alpha_w_psd",
