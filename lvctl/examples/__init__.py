@@ -29,6 +29,11 @@ def names() -> tuple[str, ...]:
 def path(name: str) -> Path:
     """Path of a bundled vehicle file.
 
+    Parameters
+    ----------
+    name : str
+        A bundled vehicle's name (:func:`names`).
+
     Raises
     ------
     InputError
@@ -40,7 +45,13 @@ def path(name: str) -> Path:
 
 
 def load(name: str):
-    """Load a bundled vehicle by name (a :class:`lvctl.Vehicle`)."""
+    """Load a bundled vehicle by name (a :class:`lvctl.Vehicle`).
+
+    Parameters
+    ----------
+    name : str
+        A bundled vehicle's name (:func:`names`).
+    """
     return load_vehicle(path(name))
 
 

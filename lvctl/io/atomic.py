@@ -61,6 +61,11 @@ def atomic_write_dir(path: str | os.PathLike) -> Iterator[Path]:
     block's files replace them one by one with :func:`os.replace` only after the
     whole block succeeded, so a failed run leaves the folder as it was.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The output folder.
+
     Yields
     ------
     pathlib.Path

@@ -335,7 +335,15 @@ def unit_compressive_load(thrust_N, drag_N, mass_kg, m_above_kg, M_Nm, diameter_
 
 
 def q_alpha(q_Pa, alpha_rad) -> np.ndarray:  # noqa: N803
-    """Load indicator ``q * alpha`` [Pa rad] (Mori section 4: max q-alpha)."""
+    """Load indicator ``q * alpha`` [Pa rad] (Mori section 4: max q-alpha).
+
+    Parameters
+    ----------
+    q_Pa : array_like
+        Dynamic pressure.
+    alpha_rad : array_like
+        Angle of attack.
+    """
     return np.asarray(q_Pa, dtype=float) * np.asarray(alpha_rad, dtype=float)
 
 

@@ -185,12 +185,26 @@ def _interp_rows(h: np.ndarray, grid: np.ndarray, W: np.ndarray) -> np.ndarray:
 
 
 def station_name(x_m: float) -> str:
-    """Name of an added load station: ``x036p58`` for 36.58 m."""
+    """Name of an added load station: ``x036p58`` for 36.58 m.
+
+    Parameters
+    ----------
+    x_m : float
+        Station, from the gimbal plane.
+    """
     return "x" + f"{x_m:07.2f}".replace(".", "p")
 
 
 def with_stations(vehicle, x_m):
-    """A copy of a vehicle with extra load stations at ``x_m`` (names from :func:`station_name`)."""
+    """A copy of a vehicle with extra load stations at ``x_m`` (names from :func:`station_name`).
+
+    Parameters
+    ----------
+    vehicle : lvctl.vehicle.Vehicle
+        The vehicle.
+    x_m : array_like
+        Stations to add, from the gimbal plane (on the body).
+    """
     from lvctl.vehicle.equipment import LoadStation
 
     have = {ls.name for ls in vehicle.load_stations}

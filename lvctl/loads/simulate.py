@@ -258,7 +258,13 @@ def simulate_reference(model: LoadModel, alpha_w) -> dict[str, np.ndarray]:
 
 
 def concat_results(parts) -> LoadResult:
-    """Join results of profile chunks (in order) into one."""
+    """Join results of profile chunks (in order) into one.
+
+    Parameters
+    ----------
+    parts : sequence of LoadResult
+        Results of consecutive profile chunks, in order.
+    """
     parts = list(parts)
     if not parts:
         raise InputError("concat_results: no results")

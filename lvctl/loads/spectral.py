@@ -29,6 +29,13 @@ def frequency_response(A, B, C, D, freq_hz) -> np.ndarray:
     States that feed no state (a zero column of ``A``, such as the drift ``z``) are pure
     integrators of the others; they are split off so that the rest stays regular at
     ``f = 0``, and outputs that see them are ``inf`` there.
+
+    Parameters
+    ----------
+    A, B, C, D : ndarray
+        State-space matrices (one input: ``B`` and ``D`` one column).
+    freq_hz : array_like
+        Frequencies.
     """
     f = np.asarray(freq_hz, dtype=float)
     s = 2j * np.pi * f

@@ -88,7 +88,15 @@ def exceedance_curve(values) -> tuple[np.ndarray, np.ndarray]:
 
 
 def exceedance_level(value: float, values) -> float:
-    """Fraction of the ensemble's peaks above ``value`` (e.g. a synthetic profile's peak)."""
+    """Fraction of the ensemble's peaks above ``value`` (e.g. a synthetic profile's peak).
+
+    Parameters
+    ----------
+    value : float
+        The level.
+    values : array_like
+        The ensemble's peaks.
+    """
     v = np.asarray(values, dtype=float).ravel()
     if v.size == 0:
         raise InputError("exceedance_level: empty ensemble")
@@ -97,6 +105,15 @@ def exceedance_level(value: float, values) -> float:
 
 def rank_profiles(result: LoadResult, name: str, *, n: int | None = None):
     """The most severe profiles for one output, worst first.
+
+    Parameters
+    ----------
+    result : LoadResult
+        An ensemble's results.
+    name : str
+        Output name (a load station's moment, ``alpha``, ...).
+    n : int, optional
+        How many (default: all).
 
     Returns
     -------

@@ -78,7 +78,15 @@ def vertical_rise(vehicle, *, t_end_s: float | None = None, dt_s: float = 0.5,
 
 
 def time_at_altitude(trajectory, altitude_m: float) -> float:
-    """First time a trajectory reaches an altitude (linear interpolation)."""
+    """First time a trajectory reaches an altitude (linear interpolation).
+
+    Parameters
+    ----------
+    trajectory : object
+        With ``t_s`` and ``altitude_m`` arrays (for example ``vehicle.nominal``).
+    altitude_m : float
+        The altitude.
+    """
     h = np.asarray(trajectory.altitude_m, dtype=float)
     t = np.asarray(trajectory.t_s, dtype=float)
     i = np.flatnonzero(h >= altitude_m)

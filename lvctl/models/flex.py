@@ -132,7 +132,19 @@ def build_flex_model(
     *,
     slosh_names: tuple[str, ...] | None = None,
 ) -> FlexModel:
-    """Build the symbolic flexible model (see the module docstring for the equations)."""
+    """Build the symbolic flexible model (see the module docstring for the equations).
+
+    Parameters
+    ----------
+    n_modes : int
+        Bending modes.
+    n_slosh : int
+        Slosh masses.
+    load_names : tuple of str
+        Load stations (bending-moment outputs ``M_<name>``).
+    slosh_names : tuple of str, optional
+        Names of the slosh states (default ``slosh_<i>``).
+    """
     nm, ns, nl = int(n_modes), int(n_slosh), len(load_names)
     slosh_names = slosh_names or tuple(f"s{j + 1}" for j in range(ns))
     lay = _layout(nm, ns, nl)

@@ -114,6 +114,11 @@ def read_trajectory(path) -> TrajectoryTable:
     Rows with zero speed (on the pad) are dropped; repeated times (phase joints)
     keep the later row.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Trajectory CSV (for example the output of ``lvctl optimise-pitch``).
+
     Raises
     ------
     InputError

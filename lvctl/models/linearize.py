@@ -66,7 +66,13 @@ def _model(nm: int, ns: int, loads: tuple[str, ...], slosh: tuple[str, ...]) -> 
 
 
 def flex_model_for(sd: SliceData) -> FlexModel:
-    """The (cached) symbolic model matching a :class:`SliceData`'s sizes and names."""
+    """The (cached) symbolic model matching a :class:`SliceData`'s sizes and names.
+
+    Parameters
+    ----------
+    sd : SliceData
+        Slice coefficients whose sizes and names select the model.
+    """
     return _model(sd.n_modes, sd.n_slosh, sd.load_names, sd.slosh_names)
 
 
@@ -115,7 +121,13 @@ def linearize(
 
 
 def linear_models(sd: SliceData) -> LinearModels:
-    """Stacked linear models from slice coefficients (one mapped CasADi call)."""
+    """Stacked linear models from slice coefficients (one mapped CasADi call).
+
+    Parameters
+    ----------
+    sd : SliceData
+        Slice coefficients (:func:`slice_data`).
+    """
     fm = flex_model_for(sd)
     P = pack_parameters(sd)
     n = sd.n

@@ -129,6 +129,15 @@ def structural_modes_at(vehicle, t_s: float, *, n_modes: int | None = None) -> _
 
     Results are cached per vehicle object, time and number of modes (the vehicle is
     frozen), so analyses that revisit the same slices solve each eigenproblem once.
+
+    Parameters
+    ----------
+    vehicle : lvctl.vehicle.Vehicle
+        With a ``[structure]`` section.
+    t_s : float
+        Flight time.
+    n_modes : int, optional
+        Modes kept (default: all the structure gives).
     """
     key = (id(vehicle), float(t_s), n_modes)
     hit = _CACHE.get(key)
@@ -207,6 +216,13 @@ def beam_running_mass(vehicle, t_s: float) -> np.ndarray:
     thereby the single source of the rigid-body properties, and the modes, the
     equations of motion and the bending moments (which integrate the running mass)
     agree with it.
+
+    Parameters
+    ----------
+    vehicle : lvctl.vehicle.Vehicle
+        With a ``[structure.beam]`` section.
+    t_s : float
+        Flight time.
 
     Raises
     ------

@@ -22,7 +22,17 @@ def new_figure(nrows: int = 1, ncols: int = 1, *, size_in: tuple[float, float] =
 
 
 def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = 120) -> Path:
-    """Save a figure atomically (PNG unless the suffix says otherwise)."""
+    """Save a figure atomically (PNG unless the suffix says otherwise).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        Destination; the suffix selects the format (PNG without one).
+    dpi : int
+        Resolution of raster formats.
+    """
     p = Path(path)
     buf = io.BytesIO()
     fig.savefig(buf, format=p.suffix.lstrip(".") or "png", dpi=dpi)

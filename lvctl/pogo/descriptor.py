@@ -154,7 +154,15 @@ def pencil_feed_response(pencil: PogoPencil, s) -> np.ndarray:
 
 
 def unstable_root_count(roots: PencilModes, *, tol: float = 1e-9) -> int:
-    """Right-half-plane roots counted with their conjugates (comparable to Nyquist's ``Z``)."""
+    """Right-half-plane roots counted with their conjugates (comparable to Nyquist's ``Z``).
+
+    Parameters
+    ----------
+    roots : PencilModes
+        Eigenvalues of a pencil.
+    tol : float
+        Real parts above this count as unstable.
+    """
     ev = roots.eigenvalues
     bad = ev.real > tol * np.maximum(1.0, np.abs(ev))
     return int(np.sum(np.where(ev.imag[bad] > 1e-12 * np.abs(ev[bad]), 2, 1)))
@@ -217,7 +225,15 @@ class ModeDamping:
 
 
 def mode_damping(pencil: PogoPencil, roots: PencilModes | None = None) -> list[ModeDamping]:
-    """Damping of the oscillatory root each structural coordinate dominates."""
+    """Damping of the oscillatory root each structural coordinate dominates.
+
+    Parameters
+    ----------
+    pencil : PogoPencil
+        The coupled pencil (:func:`pogo_pencil`).
+    roots : PencilModes, optional
+        Its eigenvalues, if already computed.
+    """
     roots = roots if roots is not None else pogo_modes(pencil)
     osc = np.flatnonzero(roots.eigenvalues.imag > 1e-9)
     out = []

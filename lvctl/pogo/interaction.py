@@ -71,6 +71,17 @@ def interaction_coefficient(zeta_0, zeta_p, zeta_c, zeta_pc):
     Positive: the combined system is less stable than the linear combination
     predicts; small compared with 1: superposition holds.
 
+    Parameters
+    ----------
+    zeta_0 : float
+        Damping of the structure alone.
+    zeta_p : float
+        With POGO (feed and engine) only.
+    zeta_c : float
+        With control only.
+    zeta_pc : float
+        With both.
+
     References
     ----------
     Hopkins & Davis (1972), eq. 26-27 (eq. 27 is garbled in the OCR; this form is

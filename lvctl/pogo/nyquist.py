@@ -73,7 +73,21 @@ def frequency_grid(
     centres_hz: Sequence[float], *, f_min_hz: float = 0.05, f_max_hz: float = 400.0,
     n: int = 3000, band: float = 0.2, n_band: int = 600,
 ) -> np.ndarray:
-    """Logarithmic grid refined linearly within ``+/- band`` (relative) of each centre."""
+    """Logarithmic grid refined linearly within ``+/- band`` (relative) of each centre.
+
+    Parameters
+    ----------
+    centres_hz : sequence of float
+        Frequencies to refine about (modal frequencies).
+    f_min_hz, f_max_hz : float
+        Ends of the logarithmic grid.
+    n : int
+        Points of the logarithmic grid.
+    band : float
+        Relative half-width of each refined band.
+    n_band : int
+        Points per refined band.
+    """
     parts = [np.geomspace(f_min_hz, f_max_hz, n)]
     for c in centres_hz:
         parts.append(np.linspace(c * (1 - band), c * (1 + band), n_band))

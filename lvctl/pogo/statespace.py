@@ -121,5 +121,11 @@ def pogo_statespace(
 
 
 def closed_loop_statespace(sys: control.StateSpace) -> control.StateSpace:
-    """Close the POGO loop (positive unit feedback ``pc_in = pc``)."""
+    """Close the POGO loop (positive unit feedback ``pc_in = pc``).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The open POGO loop (:func:`pogo_statespace`), input ``pc_in``, output ``pc``.
+    """
     return control.feedback(sys, 1, sign=+1)

@@ -188,7 +188,13 @@ def _take(sd, idx):
 
 
 def summary_text(so: VehicleSignoff) -> str:
-    """Human-readable summary: worst margins per case, failures, guidance."""
+    """Human-readable summary: worst margins per case, failures, guidance.
+
+    Parameters
+    ----------
+    so : VehicleSignoff
+        A sign-off (:func:`vehicle_signoff`).
+    """
     lines = []
     for label, r in so.control.items():
         S = r.slices

@@ -21,6 +21,13 @@ __all__ = ["load_vehicle", "vehicle_from_mapping", "dump_vehicle", "vehicle_to_t
 def vehicle_from_mapping(data: Mapping, *, source: str | None = None) -> Vehicle:
     """Build and validate a :class:`Vehicle` from parsed TOML data.
 
+    Parameters
+    ----------
+    data : Mapping
+        Parsed TOML data of a vehicle file.
+    source : str, optional
+        File name used in error messages.
+
     Raises
     ------
     VehicleError
@@ -69,12 +76,26 @@ def load_vehicle(path: str | os.PathLike) -> Vehicle:
 
 
 def vehicle_to_toml(vehicle: Vehicle) -> str:
-    """Serialise a vehicle to TOML text that loads back equal."""
+    """Serialise a vehicle to TOML text that loads back equal.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle to serialise.
+    """
     return tomli_w.dumps(to_mapping(vehicle))
 
 
 def dump_vehicle(vehicle: Vehicle, path: str | os.PathLike) -> Path:
-    """Write a vehicle to a TOML file atomically; returns the path."""
+    """Write a vehicle to a TOML file atomically; returns the path.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle to write.
+    path : str or os.PathLike
+        Destination TOML file (written atomically).
+    """
     with atomic_write(path) as fh:
         fh.write(vehicle_to_toml(vehicle))
     return Path(path)

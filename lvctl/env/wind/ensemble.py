@@ -213,6 +213,13 @@ def check_normality(ens: WindEnsemble, *, alpha: float = 0.05) -> NormalityCheck
     Profiles are independent, so the across-profile sample at one altitude is
     an independent sample; ``scipy.stats.normaltest`` runs vectorised over
     altitudes. Needs at least 20 profiles.
+
+    Parameters
+    ----------
+    ens : WindEnsemble
+        The ensemble (at least 20 profiles).
+    alpha : float
+        Significance level of the test.
     """
     if ens.n_profiles < 20:
         raise InputError(f"normality check needs >= 20 profiles, got {ens.n_profiles}")
@@ -260,6 +267,15 @@ def check_stationarity(
     The deviations from the mean profile at each segment's central altitude
     are independent samples across profiles; Bartlett's test compares their
     variances.
+
+    Parameters
+    ----------
+    ens : WindEnsemble
+        The ensemble.
+    n_segments : int
+        Altitude segments compared.
+    alpha : float
+        Significance level of Bartlett's test.
     """
     n_seg = int(n_segments)
     if n_seg < 2 or ens.altitude_m.size < 2 * n_seg:
@@ -281,7 +297,17 @@ def check_stationarity(
 
 
 def write_ensemble(path: str | os.PathLike, ens: WindEnsemble, *, fmt: str = "{:.6g}") -> Path:
-    """Write an ensemble as one CSV: ``altitude_m`` then ``p0000_m_s, p0001_m_s, ...``."""
+    """Write an ensemble as one CSV: ``altitude_m`` then ``p0000_m_s, p0001_m_s, ...``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination CSV (written atomically).
+    ens : WindEnsemble
+        The ensemble.
+    fmt : str
+        Format of each value.
+    """
     width = max(4, int(math.log10(max(ens.n_profiles, 1))) + 1)
     cols = {"altitude_m": ens.altitude_m}
     for i in range(ens.n_profiles):
@@ -291,7 +317,13 @@ def write_ensemble(path: str | os.PathLike, ens: WindEnsemble, *, fmt: str = "{:
 
 
 def read_ensemble(path: str | os.PathLike) -> WindEnsemble:
-    """Read a file written by :func:`write_ensemble` (the ``p*_m_s`` columns)."""
+    """Read a file written by :func:`write_ensemble` (the ``p*_m_s`` columns).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A CSV written by :func:`write_ensemble`.
+    """
     t = read_table(path, required=("altitude_m",), min_rows=2)
     t.require_increasing("altitude_m")
     names = [c for c in t.columns if c != "altitude_m"]

@@ -130,7 +130,13 @@ def _data_file(name: str | os.PathLike) -> Path:
 def load_speed_envelope(
     path: str | os.PathLike = "wind_msfc_95pct_scalar_envelope.csv",
 ) -> ScalarEnvelope:
-    """Load a scalar speed envelope CSV (``altitude_m,speed_m_s``, ``# percentile:``)."""
+    """Load a scalar speed envelope CSV (``altitude_m,speed_m_s``, ``# percentile:``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Envelope CSV (default: the bundled MSFC 95 % scalar envelope).
+    """
     p = _data_file(path)
     t = read_table(p, required=("altitude_m", "speed_m_s"), min_rows=2)
     t.require_increasing("altitude_m")
@@ -144,7 +150,13 @@ def load_speed_envelope(
 def load_shear_envelope(
     path: str | os.PathLike = "wind_msfc_99pct_shear_buildup.csv",
 ) -> ShearEnvelope:
-    """Load a shear build-up envelope CSV (``scale_m,speed_change_m_s``)."""
+    """Load a shear build-up envelope CSV (``scale_m,speed_change_m_s``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Envelope CSV (default: the bundled MSFC 99 % shear build-up).
+    """
     p = _data_file(path)
     t = read_table(p, required=("scale_m", "speed_change_m_s"), min_rows=1)
     t.require_range("scale_m", 1e-9)
@@ -161,6 +173,17 @@ def one_minus_cosine_gust(altitude_m, *, center_m: float, length_m: float, ampli
     """Return the 1-cosine gust ``(A/2)(1 - cos(2 pi (h - h0) / L))`` on ``[h0, h0 + L]``.
 
     ``h0 = center_m - length_m / 2``; the peak ``A`` is at ``center_m``.
+
+    Parameters
+    ----------
+    altitude_m : array_like
+        Altitudes where the gust is evaluated.
+    center_m : float
+        Altitude of the gust's peak.
+    length_m : float
+        Gust length ``L``.
+    amplitude_m_s : float
+        Peak speed ``A``.
     """
     if not (length_m > 0):
         raise InputError(f"gust length must be positive, got {length_m!r} m")
@@ -267,6 +290,17 @@ def shear_reversal(
     total vertical distance over which the wind velocity persists".
     Defaults: Baron's case of 0 at 30,000 ft, 100 ft/s at 35,000 ft, 0 at
     40,000 ft (``Lambda`` = 10,000 ft); he also uses 40 and 80 ft/s.
+
+    Parameters
+    ----------
+    altitude_m : array_like
+        Altitudes of the profile.
+    peak_altitude_m : float
+        Altitude ``h_p`` of the peak.
+    wavelength_m : float
+        Total height ``Lambda`` over which the wind persists.
+    max_speed_m_s : float
+        Peak speed.
 
     References
     ----------

@@ -94,7 +94,15 @@ def example_vector_profiles() -> list[VectorWindProfile]:
 
 
 def example_ensemble(*, azimuth_deg: float = 90.0, step_m: float = 25.0) -> WindEnsemble:
-    """Return the shipped synthetic soundings projected on a flight plane (default due east)."""
+    """Return the shipped synthetic soundings projected on a flight plane (default due east).
+
+    Parameters
+    ----------
+    azimuth_deg : float
+        Launch azimuth of the flight plane, clockwise from north.
+    step_m : float
+        Altitude step of the resampled profiles.
+    """
     ens = read_ensemble_dir(
         DATA_DIR, azimuth_deg=azimuth_deg, step_m=step_m, pattern=EXAMPLE_PATTERN
     )

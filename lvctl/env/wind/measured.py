@@ -84,6 +84,11 @@ def _vector_from_table(t: Table) -> VectorWindProfile:
 def read_vector_profile(path: str | os.PathLike) -> VectorWindProfile:
     """Read a measured profile (speed/direction or east/north) as wind vectors.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        CSV with ``altitude_m`` and ``speed_m_s, direction_deg`` or ``east_m_s, north_m_s``.
+
     Raises
     ------
     InputError
@@ -138,7 +143,17 @@ def read_profile(
 
 
 def write_profile(path: str | os.PathLike, profile: WindProfile, *, extra=None) -> Path:
-    """Write a :class:`WindProfile` atomically as ``altitude_m,wind_m_s[,extra...]``."""
+    """Write a :class:`WindProfile` atomically as ``altitude_m,wind_m_s[,extra...]``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination CSV.
+    profile : WindProfile
+        The profile to write.
+    extra : dict of str to array_like, optional
+        Further columns, one value per altitude.
+    """
     cols = profile.columns()
     if extra:
         cols.update(extra)

@@ -38,6 +38,11 @@ def ellipse_radius(probability: float) -> float:
 
     ``k = sqrt(-2 ln(1 - p))``: 2.4477 for 0.95 (Mori's "2.45 sigma").
 
+    Parameters
+    ----------
+    probability : float
+        Probability ``p`` in (0, 1) held by the ellipse.
+
     References
     ----------
     Mori (1999), section 3.

@@ -182,6 +182,13 @@ def in_plane_from_east_north(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Project the air velocity on the flight plane of launch azimuth ``azimuth_deg``.
 
+    Parameters
+    ----------
+    east_m_s, north_m_s : array_like
+        Wind velocity components toward east and north (``u``, ``v``).
+    azimuth_deg : float
+        Launch azimuth ``A``, clockwise from north.
+
     Returns
     -------
     wind_m_s : ndarray

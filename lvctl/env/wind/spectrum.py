@@ -124,6 +124,15 @@ class SpectrumEstimate:
 def psd_in_flight_frequency(k_cyc_m, psd, *, ascent_speed_m_s: float):
     """Map a wavenumber PSD to flight-time frequency: ``f = V k``, ``S_f = S_k / V``.
 
+    Parameters
+    ----------
+    k_cyc_m : array_like
+        Wavenumbers [cycles/m].
+    psd : array_like
+        PSD per wavenumber [(m/s)^2 per cycle/m].
+    ascent_speed_m_s : float
+        Vertical speed ``V`` of the vehicle through the layer (> 0).
+
     Raises
     ------
     InputError

@@ -171,7 +171,17 @@ def split_profile(
 
 
 def split_ensemble(wind_m_s, *, step_m: float, response: RawinsondeResponse | None = None):
-    """Vectorised split of profiles ``(n_profiles, n_altitudes)``: ``(filtered, turbulence)``."""
+    """Vectorised split of profiles ``(n_profiles, n_altitudes)``: ``(filtered, turbulence)``.
+
+    Parameters
+    ----------
+    wind_m_s : ndarray, shape (n_profiles, n_altitudes)
+        Profiles on a uniform altitude grid.
+    step_m : float
+        Altitude step of the grid.
+    response : RawinsondeResponse, optional
+        Averaging response of the rawinsonde (default: :class:`RawinsondeResponse`).
+    """
     x = np.atleast_2d(np.asarray(wind_m_s, dtype=float))
     filt = _filter_even(x, step_m, RawinsondeResponse() if response is None else response)
     return filt, x - filt
