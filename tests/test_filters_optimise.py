@@ -60,7 +60,7 @@ def test_plots(design, tmp_path):
     fig = filter_design_figure(d, path=tmp_path / "design.png")
     assert (tmp_path / "design.png").stat().st_size > 1000
     assert len(fig.axes) >= 4
-    fig = filter_bode_figure(d.filter, dt_s=0.025, path=tmp_path / "bode.png")
+    fig = filter_bode_figure(d.filter, sample_time_s=0.025, path=tmp_path / "bode.png")
     assert (tmp_path / "bode.png").stat().st_size > 1000
 
 

@@ -101,7 +101,7 @@ def test_filtered_40_state_loop_accuracy():
 
 def test_discrete_zoh_loop_matches_control():
     fam = synthetic_family(4, base=flexible_base(4))
-    loops = [synthetic_loop(v, dt_s=0.025) for _, _, v in fam]
+    loops = [synthetic_loop(v, sample_time_s=0.025) for _, _, v in fam]
     f = np.linspace(0.01, 19.99, 800)
     G = freqresp_systems(loops, f)
     for k, sys in enumerate(loops):
@@ -168,7 +168,7 @@ def test_pole_on_the_grid_gives_inf_without_warnings():
     A = np.array([[1.0, 0.025], [0.0, 0.9]])
     B = np.array([[0.0], [1.0]])
     C = np.array([[1.0, 0.0]])
-    G = freqresp_batch(A, B, C, np.zeros((1, 1)), [0.0, 1.0], dt_s=0.025)[0, :, 0, 0]
+    G = freqresp_batch(A, B, C, np.zeros((1, 1)), [0.0, 1.0], sample_time_s=0.025)[0, :, 0, 0]
     assert np.isinf(G[0].real) and np.isfinite(G[1])
     ref = control.ss(A, B, C, 0, 0.025)(np.exp(2j * np.pi * 0.025))
     assert abs(G[1] / ref - 1) < 1e-12

@@ -114,7 +114,7 @@ def test_bad_inputs():
         sampled_loop(P, K)
     with pytest.raises(InputError, match="continuous"):
         zoh_discretise(control.c2d(P, T), T)
-    with pytest.raises(InputError, match="T_s"):
+    with pytest.raises(InputError, match="sample_time_s"):
         zoh_discretise(P, 0.0)
     with pytest.raises(InputError, match="delay_s"):
         zoh_discretise(P, T, delay_s=-0.1)

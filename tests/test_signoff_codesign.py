@@ -110,6 +110,6 @@ def test_template_sections_are_the_filter_it_builds(name):
     p = {q.name: (np.sqrt(q.lo * q.hi) if q.log else 0.5 * (q.lo + q.hi) + 7.0)
          for q in tpl.params}
     f = np.geomspace(0.01, 19.0, 400)
-    a = filter_response(tpl.build(**p), f, dt_s=0.025)
-    b = filter_response(cascade(*(s.build() for s in tpl.sections(p))), f, dt_s=0.025)
+    a = filter_response(tpl.build(**p), f, sample_time_s=0.025)
+    b = filter_response(cascade(*(s.build() for s in tpl.sections(p))), f, sample_time_s=0.025)
     np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12, err_msg="same cascade")

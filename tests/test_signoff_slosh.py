@@ -39,7 +39,7 @@ def test_slosh_peak_scales_as_one_over_damping(design):
         names, f_hz, _ = plant_modes(lm)
         j = names.index("slosh_fuel_aft")
         f = f_hz[0, j] * np.linspace(0.9, 1.1, 4001)
-        L = freqresp_batch(lo.A[0], lo.B[0], lo.C[0], lo.D[0], f, dt_s=lo.dt)[0, :, 0, 0]
+        L = freqresp_batch(lo.A[0], lo.B[0], lo.C[0], lo.D[0], f, sample_time_s=lo.dt)[0, :, 0, 0]
         peaks.append(np.abs(L).max())
     assert peaks[0] > 1.5, "the aft slosh is a large (phase-stabilised) circle at 0.5 %"
     assert peaks[0] / peaks[1] == pytest.approx(2.0, rel=0.1), "peak ~ 1 / zeta"

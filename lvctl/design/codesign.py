@@ -65,12 +65,12 @@ class _Tables:
         self.Ad, self.Bd, self.Cd, self.Dd = (np.stack(x) for x in (ad, bd, cd, dd))
         self.W = np.stack(wins)  # (S, nb, nw)
         self.f, self.dt = f, dt
-        self.P = freqresp_batch(self.Ad, self.Bd, self.Cd, self.Dd, f, dt_s=dt)[..., 0]
+        self.P = freqresp_batch(self.Ad, self.Bd, self.Cd, self.Dd, f, sample_time_s=dt)[..., 0]
         S, nb, nw = self.W.shape
         self.Pw = np.empty((S, nb * nw, 4), dtype=complex)
         for k in range(S):
             self.Pw[k] = freqresp_batch(self.Ad[k], self.Bd[k], self.Cd[k], self.Dd[k],
-                                        self.W[k].ravel(), dt_s=dt)[0, :, :, 0]
+                                        self.W[k].ravel(), sample_time_s=dt)[0, :, :, 0]
 
 
 def _response(filt, freq, dt):
@@ -79,7 +79,7 @@ def _response(filt, freq, dt):
     freq = np.asarray(freq, dtype=float)
     if filt is None:
         return np.ones(freq.shape, dtype=complex)
-    return filter_response(filt, freq.ravel(), dt_s=dt).reshape(freq.shape)
+    return filter_response(filt, freq.ravel(), sample_time_s=dt).reshape(freq.shape)
 
 
 class CodesignProblem:

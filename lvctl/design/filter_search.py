@@ -375,8 +375,9 @@ def optimise_filter(
     n_eval = 0
 
     def margins_with(filt):
-        H = filter_response(filt, f, dt_s=dt, prewarp_hz=prewarp_hz)
-        Hp = filter_response(filt, fpk.ravel(), dt_s=dt, prewarp_hz=prewarp_hz).reshape(fpk.shape)
+        H = filter_response(filt, f, sample_time_s=dt, prewarp_hz=prewarp_hz)
+        Hp = filter_response(filt, fpk.ravel(), sample_time_s=dt,
+                             prewarp_hz=prewarp_hz).reshape(fpk.shape)
         with np.errstate(divide="ignore"):
             return ev(gL + np.log(np.abs(H))[None, :], pL + np.degrees(np.angle(H))[None, :],
                       gpk + np.log(np.abs(Hp)), ppk + np.degrees(np.angle(Hp))), H
@@ -387,7 +388,7 @@ def optimise_filter(
         try:
             filt = template.build(**template.to_params(u))
             lm, _ = margins_with(filt)
-            Hx = filter_response(filt, xo0, dt_s=dt, prewarp_hz=prewarp_hz)
+            Hx = filter_response(filt, xo0, sample_time_s=dt, prewarp_hz=prewarp_hz)
         except InputError:
             return 10.0
         worst = float(lm.worst.min())
@@ -403,7 +404,7 @@ def optimise_filter(
     digital = None if dt is None else bilinear(filt, dt, prewarp_hz=prewarp_hz)
     lm, H = margins_with(filt)
     xo = np.where(np.isnan(lm.crossover_hz), xo0, lm.crossover_hz)
-    lag = -np.degrees(np.angle(filter_response(filt, xo, dt_s=dt, prewarp_hz=prewarp_hz)))
+    lag = -np.degrees(np.angle(filter_response(filt, xo, sample_time_s=dt, prewarp_hz=prewarp_hz)))
     f_ss = control.ss(filt) if digital is None else realise(digital)
     stable = np.array([closed_loop_stable(fl.loop, f_ss)[0] for fl in loops])
     disp = tuple(dict.fromkeys(fl.dispersion for fl in loops))

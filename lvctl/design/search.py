@@ -77,7 +77,7 @@ class _Scorer:
         if np.any(D != 0):
             raise InputError("search_filter: loops must be strictly proper (D = 0)")
         self.A, self.B, self.C = A, B, C
-        self.L0 = freqresp_batch(A, B, C, D, f, dt_s=dt)[:, :, 0, 0]
+        self.L0 = freqresp_batch(A, B, C, D, f, sample_time_s=dt)[:, :, 0, 0]
         self.windows = []
         for lp in loops:
             rows = []
@@ -91,15 +91,15 @@ class _Scorer:
         Lw = np.empty((S, nb, nw), dtype=complex)
         for k in range(S):
             Lw[k] = freqresp_batch(A[k:k + 1], B[k:k + 1], C[k:k + 1], D[k:k + 1],
-                                   W[k].ravel(), dt_s=dt)[0, :, 0, 0].reshape(nb, nw)
+                                   W[k].ravel(), sample_time_s=dt)[0, :, 0, 0].reshape(nb, nw)
         self.Lw = Lw
 
     def slack(self, filt):
         from lvctl.filters import bilinear, realise
         from lvctl.stability.filtered import filter_response
 
-        H = filter_response(filt, self.f, dt_s=self.dt)
-        Hw = filter_response(filt, self.W.ravel(), dt_s=self.dt).reshape(self.W.shape)
+        H = filter_response(filt, self.f, sample_time_s=self.dt)
+        Hw = filter_response(filt, self.W.ravel(), sample_time_s=self.dt).reshape(self.W.shape)
         s_margins = response_slack(self.L0 * H[None, :], self.Lw * Hw, self.req)
         # exact stability of 1 + L F = 0 (D_L = 0): [[A - B Df C, B Cf], [-Bf C, Af]]
         fs = realise(bilinear(filt, self.dt))
@@ -116,7 +116,7 @@ class _Scorer:
         return np.minimum(s_margins, s_stab), worst < 0
 
 
-def worst_root(M, dt_s: float, *, drift_tol: float = 5e-3) -> np.ndarray:
+def worst_root(M, sample_time_s: float, *, drift_tol: float = 5e-3) -> np.ndarray:
     """Largest real part (rad/s) of the closed-loop roots ``log(eig(M)) / dt``.
 
     A real root with ``|s| <= drift_tol`` (the drift root of the drift-minimum law)
@@ -126,7 +126,7 @@ def worst_root(M, dt_s: float, *, drift_tol: float = 5e-3) -> np.ndarray:
     ----------
     M : ndarray, shape (n_loops, n, n)
         Discrete closed-loop state matrices.
-    dt_s : float
+    sample_time_s : float
     drift_tol : float
 
     Returns
@@ -135,7 +135,7 @@ def worst_root(M, dt_s: float, *, drift_tol: float = 5e-3) -> np.ndarray:
         Negative: stable.
     """
     with np.errstate(divide="ignore"):
-        sr = np.log(np.linalg.eigvals(M).astype(complex)) / dt_s
+        sr = np.log(np.linalg.eigvals(M).astype(complex)) / sample_time_s
     drift = (np.abs(sr) <= drift_tol) & (np.abs(sr.imag) <= 1e-9 + 1e-9 * np.abs(sr))
     return np.where(drift, -np.inf, sr.real).max(axis=1)
 
@@ -238,7 +238,7 @@ def search_filter(loops, template, *, requirements=None, margin_target: float = 
         try:
             filt = template.build(**template.to_params(u))
             per, _ = sc.slack(filt)
-            lag = -np.degrees(np.angle(filter_response(filt, [0.15], dt_s=dt)[0]))
+            lag = -np.degrees(np.angle(filter_response(filt, [0.15], sample_time_s=dt)[0]))
         except (InputError, np.linalg.LinAlgError):
             return 10.0
         return -min(float(per.min()), margin_target) + lag_weight * max(lag, 0.0) / 90.0

@@ -181,29 +181,30 @@ def synthetic_plant(v: SyntheticVehicle) -> control.StateSpace:
     )
 
 
-def synthetic_loop(v: SyntheticVehicle, *, dt_s: float | None = None) -> control.StateSpace:
+def synthetic_loop(v: SyntheticVehicle, *,
+                   sample_time_s: float | None = None) -> control.StateSpace:
     """SISO loop broken at the actuator command, ``L = [a0, a1] P``.
 
     Parameters
     ----------
     v : SyntheticVehicle
         Parameters.
-    dt_s : float, optional
+    sample_time_s : float, optional
         Control period: the plant is sampled with a zero-order hold (exact
         aliasing) and the gains act on the samples.
 
     Returns
     -------
     control.StateSpace
-        Input ``beta_c``, output ``L`` (continuous, or discrete at ``dt_s``).
+        Input ``beta_c``, output ``L`` (continuous, or discrete at ``sample_time_s``).
 
     References
     ----------
     Mori (1999), Fig. 5 (control law) and section 5 (sampled-data loops).
     """
     P = synthetic_plant(v)
-    if dt_s is not None:
-        P = control.c2d(P, float(dt_s), "zoh")
+    if sample_time_s is not None:
+        P = control.c2d(P, float(sample_time_s), "zoh")
     K = np.array([[v.a0, v.a1]])
     return control.StateSpace(P.A, P.B, K @ P.C, K @ P.D, P.dt, inputs=["beta_c"], outputs=["L"],
                               name="synthetic_loop")
@@ -272,7 +273,7 @@ def synthetic_design_loops(
     n_slices: int,
     *,
     dispersions: tuple = (0.9, 1.0, 1.1),
-    dt_s: float | None = 0.025,
+    sample_time_s: float | None = 0.025,
     bending_growth: float = 0.25,
     base: SyntheticVehicle | None = None,
 ):
@@ -287,7 +288,7 @@ def synthetic_design_loops(
         Time slices.
     dispersions : tuple of float
         Bending-frequency factors.
-    dt_s : float or None
+    sample_time_s : float or None
         Control period (25 ms, Mori's H-I value); None for continuous loops.
     bending_growth : float
         Rise of the bending frequencies over the flight.
@@ -310,6 +311,7 @@ def synthetic_design_loops(
                                     bending_growth=bending_growth):
         modes = tuple(ModeWindow(f"bending_{i + 1}", 0.85 * fb, 1.2 * fb)
                       for i, fb in enumerate(v.bending_hz))
-        out.append(FrozenLoop(loop=synthetic_loop(v, dt_s=dt_s), t_s=t, dispersion=f"x{d:g}",
+        out.append(FrozenLoop(loop=synthetic_loop(v, sample_time_s=sample_time_s), t_s=t,
+                              dispersion=f"x{d:g}",
                               rigid_band_hz=(0.0, 0.7 * v.bending_hz[0]), modes=modes))
     return out

@@ -34,13 +34,13 @@ __all__ = [
 ]
 
 
-def _dt(dt_s: float) -> float:
+def _dt(sample_time_s: float) -> float:
     try:
-        dt = float(dt_s)
+        dt = float(sample_time_s)
     except (TypeError, ValueError):
-        raise InputError(f"dt_s must be a number, got {dt_s!r}") from None
+        raise InputError(f"sample_time_s must be a number, got {sample_time_s!r}") from None
     if not math.isfinite(dt) or dt <= 0:
-        raise InputError(f"dt_s must be finite and > 0, got {dt_s!r}")
+        raise InputError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
     return dt
 
 
@@ -72,7 +72,7 @@ def _tustin_basis(n: int, k: float) -> list[np.ndarray]:
 
 
 def tustin_polynomials(
-    num, den, dt_s: float, *, prewarp_hz: float | None = None
+    num, den, sample_time_s: float, *, prewarp_hz: float | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """Bilinear map of ``num(s)/den(s)`` (descending powers) to ``numd(z)/dend(z)``.
 
@@ -84,7 +84,7 @@ def tustin_polynomials(
     ----------
     num, den : array_like
         Continuous numerator and denominator, descending powers of ``s``.
-    dt_s : float
+    sample_time_s : float
         Sampling period, s.
     prewarp_hz : float, optional
         Frequency at which the digital response equals the continuous one.
@@ -98,7 +98,7 @@ def tustin_polynomials(
     ----------
     Mori (1999), eq. 26.
     """
-    k = _tustin_k(_dt(dt_s), prewarp_hz)
+    k = _tustin_k(_dt(sample_time_s), prewarp_hz)
     num = np.trim_zeros(np.atleast_1d(np.asarray(num, dtype=float)), "f")
     den = np.trim_zeros(np.atleast_1d(np.asarray(den, dtype=float)), "f")
     if den.size == 0:
@@ -141,14 +141,15 @@ def _ss_to_tf(sys: control.StateSpace) -> control.TransferFunction:
     )
 
 
-def bilinear(sys, dt_s: float, *, prewarp_hz: float | None = None) -> control.TransferFunction:
+def bilinear(sys, sample_time_s: float, *,
+             prewarp_hz: float | None = None) -> control.TransferFunction:
     """Digital filter by the bilinear (Tustin) transformation, optionally prewarped.
 
     Parameters
     ----------
     sys : control.TransferFunction or control.StateSpace
         Continuous system (MIMO is mapped entry by entry).
-    dt_s : float
+    sample_time_s : float
         Sampling period ``T``, s.
     prewarp_hz : float, optional
         Prewarp frequency; the digital response equals the continuous one there.
@@ -156,7 +157,7 @@ def bilinear(sys, dt_s: float, *, prewarp_hz: float | None = None) -> control.Tr
     Returns
     -------
     control.TransferFunction
-        Discrete, ``dt = dt_s``, with the signal names of ``sys``.
+        Discrete, ``dt = sample_time_s``, with the signal names of ``sys``.
 
     References
     ----------
@@ -173,7 +174,7 @@ def bilinear(sys, dt_s: float, *, prewarp_hz: float | None = None) -> control.Tr
         )
     if not tf.isctime(strict=True):
         raise InputError(f"bilinear: sys must be continuous (dt = 0), got dt={tf.dt!r}")
-    dt = _dt(dt_s)
+    dt = _dt(sample_time_s)
     nums, dens = [], []
     for i in range(tf.noutputs):
         nrow, drow = [], []

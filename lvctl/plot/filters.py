@@ -24,18 +24,18 @@ __all__ = ["filter_bode_figure", "filter_design_figure", "cm_scalar"]
 def filter_bode_figure(
     filt: control.TransferFunction,
     *,
-    dt_s: float | None = None,
+    sample_time_s: float | None = None,
     prewarp_hz: float | None = None,
     freq_hz=None,
     path: str | os.PathLike | None = None,
 ) -> Figure:
-    """Bode plot of a continuous filter and, with ``dt_s``, of its bilinear digital form.
+    """Bode plot of a continuous filter and, with ``sample_time_s``, of its bilinear digital form.
 
     Parameters
     ----------
     filt : control.TransferFunction
         Continuous SISO filter.
-    dt_s : float, optional
+    sample_time_s : float, optional
         Sampling period of the digital version.
     prewarp_hz : float, optional
         Prewarp frequency of the digital version.
@@ -52,19 +52,19 @@ def filter_bode_figure(
     ----------
     Mori (1999), eq. 26.
     """
-    top = 50.0 if dt_s is None else 0.4999 / dt_s
+    top = 50.0 if sample_time_s is None else 0.4999 / sample_time_s
     f = np.geomspace(0.01, top, 1000) if freq_hz is None else np.asarray(freq_hz, dtype=float)
     fig, ax = new_figure(2, 1, sharex=True, size_in=(7.0, 6.0))
     hc = filter_response(filt, f)
     ax[0, 0].semilogx(f, 20 * np.log10(np.abs(hc)), label="continuous")
     ax[1, 0].semilogx(f, np.degrees(np.angle(hc)), label="continuous")
-    if dt_s is not None:
-        hd = filter_response(filt, f, dt_s=dt_s, prewarp_hz=prewarp_hz)
-        lab = f"digital, T = {dt_s * 1e3:g} ms"
+    if sample_time_s is not None:
+        hd = filter_response(filt, f, sample_time_s=sample_time_s, prewarp_hz=prewarp_hz)
+        lab = f"digital, T = {sample_time_s * 1e3:g} ms"
         ax[0, 0].semilogx(f, 20 * np.log10(np.abs(hd)), "--", label=lab)
         ax[1, 0].semilogx(f, np.degrees(np.angle(hd)), "--", label=lab)
         for a in ax[:, 0]:
-            a.axvline(1.0 / (8.0 * dt_s), color="0.6", lw=0.8, ls=":")
+            a.axvline(1.0 / (8.0 * sample_time_s), color="0.6", lw=0.8, ls=":")
     ax[0, 0].set_ylabel("gain, dB")
     ax[1, 0].set_ylabel("phase, deg")
     ax[1, 0].set_xlabel("frequency, Hz")

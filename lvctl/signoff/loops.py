@@ -166,14 +166,14 @@ def plant_modes(plant) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
     return names, f, z
 
 
-def digital_filter(filt, dt_s: float, *, prewarp_hz: float | None = None):
+def digital_filter(filt, sample_time_s: float, *, prewarp_hz: float | None = None):
     """Bilinear digital filter and its state-space matrices (identity when ``filt`` is None).
 
     Parameters
     ----------
     filt : control.TransferFunction or None
         Continuous SISO filter.
-    dt_s : float
+    sample_time_s : float
         Control period.
     prewarp_hz : float, optional
 
@@ -194,7 +194,7 @@ def digital_filter(filt, dt_s: float, *, prewarp_hz: float | None = None):
         raise InputError(f"bending filter must be a SISO control.TransferFunction, got {filt!r}")
     if filt.isdtime(strict=True):
         raise InputError("bending filter must be continuous (it is discretised by bilinear)")
-    dig = bilinear(control.tf(filt), dt_s, prewarp_hz=prewarp_hz)
+    dig = bilinear(control.tf(filt), sample_time_s, prewarp_hz=prewarp_hz)
     ss = realise(dig)
     return dig, *(np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
 

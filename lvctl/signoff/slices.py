@@ -213,7 +213,7 @@ def slice_margins(
         f = f[(f > 0) & (f < 0.9995 * nyq)]
     else:
         f = np.asarray(freq_hz, dtype=float)
-    resp = freqresp_batch(loops.A, loops.B, loops.C, loops.D, f, dt_s=dt)[:, :, 0, 0]
+    resp = freqresp_batch(loops.A, loops.B, loops.C, loops.D, f, sample_time_s=dt)[:, :, 0, 0]
     bend = loops.bending
     out = []
     for k in range(len(loops)):

@@ -17,9 +17,9 @@ from lvctl.stability.freqresp import eval_points
 __all__ = ["filter_response", "closed_loop_stable", "loop_at_actuator"]
 
 
-def filter_response(filt: control.TransferFunction, freq_hz, *, dt_s: float | None = None,
+def filter_response(filt: control.TransferFunction, freq_hz, *, sample_time_s: float | None = None,
                     prewarp_hz: float | None = None) -> np.ndarray:
-    """Response of a continuous filter, or of its bilinear digital version at ``dt_s``.
+    """Response of a continuous filter, or of its bilinear digital version at ``sample_time_s``.
 
     Parameters
     ----------
@@ -27,8 +27,8 @@ def filter_response(filt: control.TransferFunction, freq_hz, *, dt_s: float | No
         Continuous SISO filter.
     freq_hz : array_like
         Frequencies, Hz.
-    dt_s : float, optional
-        Sampling period: evaluate ``bilinear(filt, dt_s)`` at ``exp(j w dt)``.
+    sample_time_s : float, optional
+        Sampling period: evaluate ``bilinear(filt, sample_time_s)`` at ``exp(j w dt)``.
     prewarp_hz : float, optional
         Prewarp frequency of the digital filter.
 
@@ -41,9 +41,9 @@ def filter_response(filt: control.TransferFunction, freq_hz, *, dt_s: float | No
     Mori (1999), eq. 26.
     """
     num, den = filt.num[0][0], filt.den[0][0]
-    if dt_s is not None:
-        num, den = tustin_polynomials(num, den, dt_s, prewarp_hz=prewarp_hz)
-    x = eval_points(np.asarray(freq_hz, dtype=float), dt_s=dt_s)
+    if sample_time_s is not None:
+        num, den = tustin_polynomials(num, den, sample_time_s, prewarp_hz=prewarp_hz)
+    x = eval_points(np.asarray(freq_hz, dtype=float), sample_time_s=sample_time_s)
     return np.polyval(num, x) / np.polyval(den, x)
 
 

@@ -55,14 +55,14 @@ _STATS: dict[str, int] = {}
 _CHUNK_ELEMENTS = 2**18
 
 
-def eval_points(freq_hz, *, dt_s: float | None = None) -> np.ndarray:
+def eval_points(freq_hz, *, sample_time_s: float | None = None) -> np.ndarray:
     """Complex evaluation points ``j 2 pi f`` or ``exp(j 2 pi f dt)``.
 
     Parameters
     ----------
     freq_hz : array_like, shape (n_freq,)
         Frequencies, Hz (finite, >= 0).
-    dt_s : float, optional
+    sample_time_s : float, optional
         Sampling period for discrete systems.
 
     Returns
@@ -77,11 +77,11 @@ def eval_points(freq_hz, *, dt_s: float | None = None) -> np.ndarray:
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
         raise InputError(f"freq_hz must be a non-empty 1-D array of finite values >= 0, got {f!r}")
     w = 2.0 * np.pi * f
-    if dt_s is None:
+    if sample_time_s is None:
         return 1j * w
-    dt = float(dt_s)
+    dt = float(sample_time_s)
     if not np.isfinite(dt) or dt <= 0:
-        raise InputError(f"dt_s must be finite and > 0, got {dt_s!r}")
+        raise InputError(f"sample_time_s must be finite and > 0, got {sample_time_s!r}")
     return np.exp(1j * w * dt)
 
 
@@ -236,7 +236,7 @@ def freqresp_batch(
     D,
     freq_hz,
     *,
-    dt_s: float | None = None,
+    sample_time_s: float | None = None,
     method: str = "auto",
     rtol: float = 1e-10,
 ) -> np.ndarray:
@@ -251,9 +251,9 @@ def freqresp_batch(
         The systems (a single system may be given without the slice axis).
     freq_hz : array_like, shape (n_freq,)
         Frequencies, Hz.
-    dt_s : float, optional
+    sample_time_s : float, optional
         Sampling period: the systems are discrete and are evaluated at
-        ``z = exp(j 2 pi f dt_s)``. Default: continuous, ``s = j 2 pi f``.
+        ``z = exp(j 2 pi f sample_time_s)``. Default: continuous, ``s = j 2 pi f``.
     method : {"auto", "direct"}
         ``"auto"``: modal (partial-fraction) evaluation with per-point error
         estimate and direct-solve repair (module notes); ``"direct"``: LU solve
@@ -284,7 +284,7 @@ def freqresp_batch(
             )
     if method not in ("auto", "direct"):
         raise InputError(f"method must be 'auto' or 'direct', got {method!r}")
-    x = eval_points(freq_hz, dt_s=dt_s)
+    x = eval_points(freq_hz, sample_time_s=sample_time_s)
     F = x.size
     Ab, Bb, Cb = _balance(A, B, C)
     out = np.empty((S, F, p, m), dtype=complex)
@@ -406,4 +406,4 @@ def freqresp_systems(
         raise InputError("freqresp_systems: discrete systems need a numeric dt, got dt=True")
     dt_s = None if dt in (0, None) else float(dt)
     stack = [np.stack([np.asarray(getattr(s, k), dtype=float) for s in systems]) for k in "ABCD"]
-    return freqresp_batch(*stack, freq_hz, dt_s=dt_s, method=method, rtol=rtol)
+    return freqresp_batch(*stack, freq_hz, sample_time_s=dt_s, method=method, rtol=rtol)

@@ -44,10 +44,11 @@ def _continuous_ss(plant, who: str) -> control.StateSpace:
     return plant
 
 
-def _check_period(T_s, who):
-    if not (np.isfinite(T_s) and T_s > 0):
-        raise InputError(f"{who}: sampling period T_s={T_s!r} must be finite and > 0")
-    return float(T_s)
+def _check_period(sample_time_s, who):
+    if not (np.isfinite(sample_time_s) and sample_time_s > 0):
+        raise InputError(f"{who}: sampling period sample_time_s={sample_time_s!r} must be "
+                         "finite and > 0")
+    return float(sample_time_s)
 
 
 def _phi_gamma(A, B, h):
@@ -59,14 +60,14 @@ def _phi_gamma(A, B, h):
     return E[:n, :n], E[:n, n:]
 
 
-def zoh_discretise(plant, T_s: float, *, delay_s: float = 0.0) -> control.StateSpace:
+def zoh_discretise(plant, sample_time_s: float, *, delay_s: float = 0.0) -> control.StateSpace:
     """Exact zero-order-hold discretisation with an input (computation) delay.
 
     Parameters
     ----------
     plant : control.StateSpace
         Continuous plant; its signal names are kept.
-    T_s : float
+    sample_time_s : float
         Hold / sampling period, s.
     delay_s : float
         Delay between the sampling instant and the application of the new
@@ -75,8 +76,8 @@ def zoh_discretise(plant, T_s: float, *, delay_s: float = 0.0) -> control.StateS
     Returns
     -------
     control.StateSpace
-        Discrete system at ``dt = T_s`` from the held input sequence ``u[k]``
-        to the samples ``y[k] = y(k T_s)``; extra states ``<input>[k-j]`` hold
+        Discrete system at ``dt = sample_time_s`` from the held input sequence ``u[k]``
+        to the samples ``y[k] = y(k sample_time_s)``; extra states ``<input>[k-j]`` hold
         past inputs.
 
     Notes
@@ -91,7 +92,7 @@ def zoh_discretise(plant, T_s: float, *, delay_s: float = 0.0) -> control.StateS
     Franklin, Powell & Workman (1998), section 4.3.4; Mori (1999), section 5.
     """
     plant = _continuous_ss(plant, "zoh_discretise")
-    T = _check_period(T_s, "zoh_discretise")
+    T = _check_period(sample_time_s, "zoh_discretise")
     if not (np.isfinite(delay_s) and delay_s >= 0):
         raise InputError(f"zoh_discretise: delay_s={delay_s!r} must be finite and >= 0")
     A, B, C, D = (np.asarray(x, dtype=float) for x in (plant.A, plant.B, plant.C, plant.D))
@@ -227,7 +228,7 @@ def _zoh(s, T):
 
 
 def aliased_response(
-    plant, T_s: float, freq_hz, *, delay_s: float = 0.0, n_images: int = 500
+    plant, sample_time_s: float, freq_hz, *, delay_s: float = 0.0, n_images: int = 500
 ) -> np.ndarray:
     """Frequency response of the sampled loop as the sum over aliased images.
 
@@ -239,7 +240,7 @@ def aliased_response(
     ----------
     plant : control.StateSpace
         Continuous plant.
-    T_s : float
+    sample_time_s : float
         Sampling period, s.
     freq_hz : array_like
         Frequencies, Hz.
@@ -258,7 +259,7 @@ def aliased_response(
     Franklin, Powell & Workman (1998), section 4.4 (sampling theorem, images).
     """
     plant = _continuous_ss(plant, "aliased_response")
-    T = _check_period(T_s, "aliased_response")
+    T = _check_period(sample_time_s, "aliased_response")
     w = 2 * np.pi * np.asarray(freq_hz, dtype=float).ravel()
     k = np.arange(-int(n_images), int(n_images) + 1)
     s = 1j * (w[:, None] + 2 * np.pi * k[None, :] / T)
@@ -266,14 +267,14 @@ def aliased_response(
     return np.moveaxis(G.sum(axis=1) / T, 0, -1)
 
 
-def zoh_approximation(plant, T_s: float, freq_hz, *, delay_s: float = 0.0) -> np.ndarray:
+def zoh_approximation(plant, sample_time_s: float, freq_hz, *, delay_s: float = 0.0) -> np.ndarray:
     """Evaluate the ``P(s) ZOH(s) / T`` approximation (the ``k = 0`` image only).
 
     Parameters
     ----------
     plant : control.StateSpace
         Continuous plant.
-    T_s : float
+    sample_time_s : float
         Sampling period, s.
     freq_hz : array_like
         Frequencies, Hz.
@@ -285,4 +286,4 @@ def zoh_approximation(plant, T_s: float, freq_hz, *, delay_s: float = 0.0) -> np
     ndarray of complex, shape (n_outputs, n_inputs, n_freq)
         Wrong near the Nyquist frequency, where images fold back.
     """
-    return aliased_response(plant, T_s, freq_hz, delay_s=delay_s, n_images=0)
+    return aliased_response(plant, sample_time_s, freq_hz, delay_s=delay_s, n_images=0)

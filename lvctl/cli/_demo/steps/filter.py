@@ -25,7 +25,7 @@ def bending_filter(ctx: Context) -> StepResult:
     out = ctx.path("filters", "bending_filter.toml")
     write_filter(out, ff)
     png = ctx.path("filters", "bending_filter_bode.png")
-    save_figure(filter_bode_figure(fwd, dt_s=dt), png)
+    save_figure(filter_bode_figure(fwd, sample_time_s=dt), png)
     ctx.products["filter_file"] = ff
     design = ff.design or {}
     lines = [
