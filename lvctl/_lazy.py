@@ -57,8 +57,7 @@ def lazy_exports(package: str, exports: dict[str, str]):
             raise AttributeError(f"module {package!r} has no attribute {name!r}") from None
         target = mod if mod.startswith("lvctl.") else f"{package}.{mod}"
         value = getattr(importlib.import_module(target), name)
-        globals_ = importlib.import_module(package).__dict__
-        globals_[name] = value
+        setattr(sys.modules[package], name, value)  # later lookups skip __getattr__
         return value
 
     def __dir__():

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 
 from lvctl import InputError
-from lvctl.data import bundled_path
 from lvctl.pogo import load_feed, pogo_nyquist, pogo_survey, resonant_bubble_frequency
+from lvctl.pogo.vehicle_modes import bundled_feed_path
 
 
 @pytest.fixture(scope="module")
 def feed():
-    return load_feed(bundled_path("feed", "saturn_v_feed.toml"))
+    return load_feed(bundled_feed_path("saturn_v_class"))
 
 
 def test_survey_rows_are_the_analyses_at_those_times(feed):

@@ -140,8 +140,6 @@ def hermite_table(name: str, x, y, *, method: str = "pchip", bc: str = "not-a-kn
     xs = np.asarray(pp.x, dtype=float)
     vals = np.asarray(pp(xs), dtype=float).reshape(xs.size, -1)
     slopes = np.asarray(pp.derivative()(xs), dtype=float).reshape(xs.size, -1)
-    # the last breakpoint: value and slope from the left piece (the PPoly evaluates the
-    # right end by its last piece already)
     return HermiteTable(name=name, x=xs, y=vals, d=slopes, extrapolate=extrapolate)
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["VEHICLES", "vehicle_path", "bundled_path"]
+__all__ = ["VEHICLES", "vehicle_path", "bundled_folder"]
 
 _PKG = Path(__file__).resolve().parents[1]
 #: names of the bundled vehicles (``lvctl/examples/<name>.toml``)
@@ -19,15 +19,20 @@ _FOLDERS = {"vehicle": "examples", "design": "examples", "feed": "pogo/data",
 
 def vehicle_path(name: str) -> Path | None:
     """Path of a bundled vehicle file, or None for a name that is not bundled."""
-    return _PKG / "examples" / f"{name}.toml" if name in VEHICLES else None
+    return bundled_folder("vehicle") / f"{name}.toml" if name in VEHICLES else None
 
 
-def bundled_path(kind: str, filename: str) -> Path:
-    """Path of a bundled file of ``kind`` (``vehicle``, ``design``, ``feed``, ``wind``).
+def bundled_folder(kind: str) -> Path:
+    """Folder of the bundled files of ``kind`` (``vehicle``, ``design``, ``feed``, ``wind``).
+
+    Parameters
+    ----------
+    kind : str
+        One of the four kinds.
 
     Raises
     ------
     KeyError
         For an unknown kind.
     """
-    return _PKG / _FOLDERS[kind] / filename
+    return _PKG / _FOLDERS[kind]

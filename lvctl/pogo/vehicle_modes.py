@@ -37,6 +37,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from lvctl.data import bundled_folder
 from lvctl.errors import InputError, VehicleError
 from lvctl.pogo.config import FeedError
 from lvctl.pogo.model import AxialMode, FeedLine, FeedSystem, VehicleModeSpec
@@ -307,7 +308,5 @@ def bundled_feed_path(vehicle_name: str) -> str | None:
     str or None
         The file in ``lvctl/pogo/data``.
     """
-    from importlib.resources import files
-
     name = BUNDLED_FEEDS.get(str(vehicle_name))
-    return None if name is None else str(files("lvctl.pogo") / "data" / name)
+    return None if name is None else str(bundled_folder("feed") / name)

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from lvctl.io import atomic_write
+
 __all__ = ["cache_dir", "compile_library", "load_library", "folder_problem", "note"]
 
 _MAX_C_BYTES = 8_000_000
@@ -73,32 +75,27 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=".tmp_", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+def _run_all(cmds: list[list[str]], deadline: float) -> bool | None:
+    """Run commands side by side until ``deadline`` (monotonic).
 
-
-def _run(cmd: list[str], deadline: float) -> bool:
-    """Run a compiler command until ``deadline`` (monotonic); kill it past that."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    Returns True when all succeed, False when one fails, None when the deadline passed
+    (every command still running is killed with its process group, also on Ctrl-C).
+    """
+    procs = [subprocess.Popen(c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True) for c in cmds]
     try:
-        return proc.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
-    except BaseException:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except OSError:
-            pass
-        proc.wait()
-        raise
+        return all([p.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
+                    for p in procs])
+    except subprocess.TimeoutExpired:
+        return None
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except OSError:
+                    pass
+                p.wait()
 
 
 def compile_library(funcs: dict, key: str, folder: Path) -> tuple[Path | None, str]:
@@ -126,39 +123,23 @@ def compile_library(funcs: dict, key: str, folder: Path) -> tuple[Path | None, s
             if size > max_bytes:
                 return None, f"generated code of {size / 1e6:.1f} MB is over the limit " \
                              f"of {max_bytes / 1e6:.1f} MB (LVCTL_KERNEL_MAX_C_BYTES)"
-            procs = [subprocess.Popen([cc, "-O1", "-fPIC", "-c", str(s), "-o",
-                                       str(s.with_suffix(".o"))],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                      start_new_session=True) for s in srcs]
-            try:
-                ok = True
-                for p in procs:
-                    ok &= p.wait(timeout=max(deadline - time.monotonic(), 0.1)) == 0
-            except subprocess.TimeoutExpired:
-                ok = None
-            finally:
-                for p in procs:
-                    if p.poll() is None:
-                        try:
-                            os.killpg(p.pid, signal.SIGKILL)
-                        except OSError:
-                            pass
-                        p.wait()
+            objs = [str(src.with_suffix(".o")) for src in srcs]
+            ok = _run_all([[cc, "-O1", "-fPIC", "-c", str(src), "-o", obj]
+                           for src, obj in zip(srcs, objs, strict=True)], deadline)
             if ok is None:
                 return None, "the C compiler ran past LVCTL_COMPILE_TIMEOUT_S"
             if not ok:
                 return None, "the C compiler failed"
             out = Path(tmp) / "lib.so"
-            try:
-                if not _run([cc, "-shared", "-o", str(out), *(str(s.with_suffix(".o"))
-                                                              for s in srcs), "-lm"],
-                            deadline):
-                    return None, "linking the kernels failed"
-            except subprocess.TimeoutExpired:
+            ok = _run_all([[cc, "-shared", "-o", str(out), *objs, "-lm"]], deadline)
+            if ok is None:
                 return None, "the linker ran past LVCTL_COMPILE_TIMEOUT_S"
-            digest = _sha256(out)
+            if not ok:
+                return None, "linking the kernels failed"
+            # the checksum first: once the library is in place, its checksum is too
+            with atomic_write(lib.with_suffix(".sha256")) as fh:
+                fh.write(_sha256(out))
             os.replace(out, lib)  # atomic: a concurrent run sees the whole library or none
-            _write_atomic(lib.with_suffix(".sha256"), digest.encode())
     except OSError as exc:
         return None, f"cannot build in {folder} ({exc.strerror or exc})"
     return lib, ""

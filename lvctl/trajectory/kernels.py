@@ -60,7 +60,6 @@ from lvctl.trajectory.warmstart import interval_functions
 __all__ = ["Kernels", "KernelStructure", "shooting_kernels", "kernel_structure",
            "node_output_function", "cache_dir"]
 
-_VERSION = "3"  # bump when the kernel definitions change
 _NAMES = ("F", "Y", "R", "K", "JF", "HF", "JY", "HY")
 _OWN_INPUTS = {"F": 2, "Y": 2, "R": 2, "K": 2, "JF": 2, "HF": 3, "JY": 2, "HY": 3}
 _WIND_CAPACITY = 512
@@ -95,7 +94,7 @@ class KernelStructure:
         The source of the modules that define the kernels is part of the key, so a
         library built by another version of lvctl is never loaded.
         """
-        text = f"{ca.__version__}|{_VERSION}|{_source_digest()}|{self.atmosphere}|" \
+        text = f"{ca.__version__}|{_source_digest()}|{self.atmosphere}|" \
                f"{self.wind_capacity}|{self.aero_capacity}|{self.wind_key}"
         return hashlib.sha256(text.encode()).hexdigest()[:24]
 
@@ -293,25 +292,21 @@ class Kernels:
         self.source = source
         self.structure = structure
         self.note = note
-        for name in ("JF", "HF", "JY", "HY"):
-            setattr(self, name, _bind(fast[name], _OWN_INPUTS[name], data))
-        for name in ("F", "Y", "R", "K"):
-            setattr(self, name + "_c", _bind(fast[name], 2, data, f"lvk_{name}_c"))
 
-    @functools.cached_property
-    def F(self) -> ca.Function:  # noqa: N802 - the kernel's name
-        """The step as a CasADi graph (differentiable by CasADi's AD)."""
-        return _bind(self._graphs()["F"], 2, self._data)
-
-    @functools.cached_property
-    def Y(self) -> ca.Function:  # noqa: N802 - the kernel's name
-        """The node outputs as a CasADi graph (differentiable by CasADi's AD)."""
-        return _bind(self._graphs()["Y"], 2, self._data)
-
-    def _graphs(self) -> dict:
-        if callable(self._raw):
-            self._raw = self._raw()
-        return self._raw
+    def __getattr__(self, name: str) -> ca.Function:
+        """The bound kernels of the docstring, each built on first use and kept."""
+        if name in ("F", "Y"):  # the graphs (built on demand when compiled)
+            if callable(self._raw):
+                self._raw = self._raw()
+            f = _bind(self._raw[name], 2, self._data)
+        elif name in ("JF", "HF", "JY", "HY"):
+            f = _bind(self._fast[name], _OWN_INPUTS[name], self._data)
+        elif name in ("F_c", "Y_c", "R_c", "K_c"):
+            f = _bind(self._fast[name[0]], 2, self._data, f"lvk_{name}")
+        else:
+            raise AttributeError(name)
+        setattr(self, name, f)
+        return f
 
     def map(self, name: str, n: int) -> ca.Function:
         """Kernel ``name`` (``"F"``, ``"Y"``, ``"JF"``, ...) over ``n`` columns.
@@ -399,8 +394,8 @@ def shooting_kernels(model, m0_kg: float, *, compile: bool = True) -> Kernels:
 def _vm_kernels(model, m0_kg: float, fixed, note: str = "") -> Kernels:
     """Virtual-machine kernels: the tables at their own length (nothing is compiled)."""
     st = KernelStructure(model.atmosphere, 0 if fixed is not None else model.wind_table.n,
-                         model.aero_table.n, "" if fixed is None else "fixed")
-    key = ("vm", st, None if fixed is None else id(fixed))
+                         model.aero_table.n, kernel_structure(model).wind_key)
+    key = ("vm", st)  # a fixed wind function is told apart by its serialisation's hash
     if key not in _memo:
         _memo[key] = _parametric(st, fixed)
     raw = _memo[key]

@@ -306,9 +306,8 @@ def _derivative_functions(opti, kern, shoot, nodes) -> dict:
     hess = ca.triu(ca.mtimes(A.T, ca.mtimes(_blockdiag(kern.map("HF", n)(W, P, lam_F), 9), A))
                    + ca.mtimes(B.T, ca.mtimes(_blockdiag(kern.map("HY", m)(V, Pn, lam_Y), 7), B))
                    + ca.hessian(lam_f * opti.f + ca.dot(lam_g, g_s), x)[0])
-    g_fast = g
     jac, hess = ca.graph_substitute([jac, hess], [Fs, Ys], [pred, Y])
-    return {"jac_g": ca.Function("nlp_jac_g", [x, p], [g_fast, jac]),
+    return {"jac_g": ca.Function("nlp_jac_g", [x, p], [g, jac]),
             "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess])}
 
 

@@ -4,7 +4,7 @@
 fly the guidance laws interval by interval from Python; the warm start calls them a few
 dozen times (scan and bisection of the kick rate), some 15,000 CasADi calls whose
 Python overhead dominated the optimiser's run time. :class:`RollOut` writes one
-interval of those laws as an SX function (RK4 step, zero-lift attitude predictor,
+interval of those laws as a CasADi function (RK4 step, zero-lift attitude predictor,
 altitude-hold attitude) and accumulates it over all intervals with
 ``Function.mapaccum``: the same arithmetic, one call per trajectory. The per-interval
 inputs (mode flags, times, propulsion parameters, mass drops) are laid out in numpy.
@@ -31,7 +31,7 @@ _U = ("kick", "zl", "jump", "hold", "drop", "t", "dt", "rate") + tuple(f"par{i}"
 
 
 def interval_functions(model, m0_kg, *, inputs=()) -> tuple[ca.Function, ca.Function]:
-    """The guidance laws over one interval as SX functions ``(z[6], u[15]) -> ...``.
+    """The guidance laws over one interval as CasADi functions ``(z[6], u[15]) -> ...``.
 
     ``roll_interval -> (z_next, z_node, rate)``: the laws of :func:`phases.roll_out`
     (kick, zero-lift predictor, altitude hold, mass drop, jump onto zero lift);

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lvctl.data import bundled_folder
 from lvctl.env.wind.profile import WindProfile, uniform_grid
 from lvctl.errors import InputError
 from lvctl.io.table import read_table
@@ -44,7 +45,7 @@ __all__ = [
     "MSFC_GUST_AMPLITUDE_M_S",
 ]
 
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+DATA_DIR = bundled_folder("wind")
 
 #: Gust amplitude of the MSFC synthetic profile (recalled from the MSFC
 #: criteria, NASA TM X-53328 family: a 9 m/s gust on the 95 % speed / 99 %
