@@ -10,7 +10,9 @@ Pipeline: :func:`load_vehicle` -> :func:`optimise_ascent` (pitch program) ->
 :func:`design_schedule` (gain schedule) -> :func:`design_bending_filter` or
 :func:`codesign` (filter, or schedule and filter together) -> :func:`vehicle_signoff`
 (stability sign-off) -> :func:`simulate_ensemble` (wind loads) -> :func:`stability_map`
-(POGO).
+(POGO). The stages take options objects (:class:`AscentOptions`,
+:class:`FilterDesignOptions`, :class:`CodesignOptions`, :class:`SignoffOptions`) and one
+requirement model, :class:`Requirements`.
 """
 
 from lvctl._lazy import lazy_exports
@@ -29,6 +31,11 @@ _EXPORTS = {
     "vehicle_signoff": "lvctl.signoff.run",
     "simulate_ensemble": "lvctl.loads.distributed",
     "stability_map": "lvctl.pogo.maps",
+    "AscentOptions": "lvctl.trajectory.options",
+    "FilterDesignOptions": "lvctl.design.options",
+    "CodesignOptions": "lvctl.design.options",
+    "Requirements": "lvctl.signoff.requirements",
+    "SignoffOptions": "lvctl.signoff.options",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 

@@ -130,7 +130,7 @@ def main(*, show: bool = False, n_slices: int = 50, dispersions: bool = True,
 
 def _sweep(v, ff, t, dampings=(0.005, 0.01, 0.015, 0.02)):
     """Co-design at each damping from the Sleeper design (best worst slack found)."""
-    from lvctl.cli.cmd_codesign import _start_point
+    from lvctl.design.codesign_job import start_point
     from lvctl.design.codesign import CodesignSpace, codesign
     from lvctl.design.templates import saturn_template
     from lvctl.vehicle import with_slosh_damping
@@ -138,7 +138,7 @@ def _sweep(v, ff, t, dampings=(0.005, 0.01, 0.015, 0.02)):
     tpl = saturn_template(second_lead=True)
     space = CodesignSpace(knots_t_s=tuple(ff.schedule.t_s), omega_bounds_rad_s=(0.3, 1.4),
                           zeta_per_knot=True)
-    x0 = _start_point(EXAMPLES / "saturn_v_filter.toml", tpl, space, "drift-minimum")
+    x0 = start_point(EXAMPLES / "saturn_v_filter.toml", tpl, space, "drift-minimum")
     out = {}
     print("co-design (saturn template, 14 of 40 slices searched, 2 rounds) vs damping:")
     for z in dampings:

@@ -78,7 +78,9 @@ def test_codesign_records_the_slosh_damping_it_designed_for(tmp_path, capsys):
               "--polish", "2", "--schedule-slices", "6", "--slosh-damping", "0.02", "--quiet"])
     assert rc in (0, 1), capsys.readouterr().err
     assert read_filter(out).design["slosh_damping"] == 0.02
-    rc = cli(["codesign", "saturn_v_class", "--out", str(tmp_path / "x.toml"), "--schedule-out",
-              str(tmp_path / "x.csv"), "--slosh-damping", "1.5", "--quiet"])
-    assert rc == 2 and "slosh damping = 1.5" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # refused where the option is parsed
+        cli(["codesign", "saturn_v_class", "--out", str(tmp_path / "x.toml"), "--schedule-out",
+             str(tmp_path / "x.csv"), "--slosh-damping", "1.5", "--quiet"])
+    assert exc.value.code == 2
+    assert "argument --slosh-damping: 1.5 must be <= 1" in capsys.readouterr().err
     assert not (tmp_path / "x.toml").exists(), "nothing written on bad input"

@@ -44,10 +44,14 @@ def test_schedule_cli_target_table_and_trajectory_csv(tmp_path):
 @pytest.mark.parametrize("argv, text", [
     (["--omega-c", "0.7", "1.0"], "--t-table"),
     (["--law", "alpha"], "b0"),
-    (["--slices", "1"], "--slices"),
+    (["--slices", "1"], "argument --slices: 1 is not an integer in [2, 100000]"),
+    (["--t-start", "-50"], "--t-start -50 and --t-end 150.45 s must satisfy 1 <= --t-start"),
 ])
 def test_schedule_cli_bad_options_exit_2(tmp_path, capsys, argv, text):
-    rc = cli(["schedule", "saturn_v_class", "--out", str(tmp_path / "x.csv"), *argv])
+    try:
+        rc = cli(["schedule", "saturn_v_class", "--out", str(tmp_path / "x.csv"), *argv])
+    except SystemExit as exc:  # argparse refuses the option where it is parsed
+        rc = exc.code
     assert rc == 2
     assert text in capsys.readouterr().err
     assert not (tmp_path / "x.csv").exists()

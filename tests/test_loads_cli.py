@@ -66,7 +66,8 @@ def test_bad_inputs_exit_2(tmp_path, capsys):
                  str(tmp_path / "missing.csv")] + base) == 2
     assert main(["loads", "saturn_v_class", "--winds", "2", "--t-start", "0.1",
                  "--out", str(tmp_path / "o")]) == 2
-    assert "outside the trajectory" in capsys.readouterr().err
+    assert "--t-start 0.1 and --t-end 150.45 s must satisfy 1 <= --t-start" in \
+        capsys.readouterr().err, "the option, its value and the range"
     assert not (tmp_path / "o").exists(), "a failed run writes nothing"
 
 

@@ -131,8 +131,10 @@ def test_slosh_damping_option_and_the_filter_files_note(files, capsys):
     assert "designed for slosh damping" not in cap.out
     main([*common, "--slosh-damping", "0.02", "--report", str(files / "sd2")])
     assert "designed for slosh damping" not in capsys.readouterr().err
-    rc = main([*common, "--slosh-damping", "0", "--report", str(files / "sd3")])
-    assert rc == 2 and "slosh damping = 0.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # refused where the option is parsed
+        main([*common, "--slosh-damping", "0", "--report", str(files / "sd3")])
+    assert exc.value.code == 2
+    assert "argument --slosh-damping: 0 must be > 0" in capsys.readouterr().err
 
 
 def test_blended_filter_flies_its_second_gyro_and_blend_errors(files, capsys):

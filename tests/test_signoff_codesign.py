@@ -102,11 +102,11 @@ def test_outer_approximation_scores_every_slice(vehicle):
 @pytest.mark.parametrize("name", ["saturn", "allpass", "gain"])
 def test_template_sections_are_the_filter_it_builds(name):
     # the filter file written from a design must be the filter that was scored
-    from lvctl.cli.cmd_codesign import _template
+    from lvctl.design.codesign_job import TEMPLATES
     from lvctl.filters import cascade
     from lvctl.stability.filtered import filter_response
 
-    tpl = _template(name)
+    tpl = TEMPLATES[name]()
     p = {q.name: (np.sqrt(q.lo * q.hi) if q.log else 0.5 * (q.lo + q.hi) + 7.0)
          for q in tpl.params}
     f = np.geomspace(0.01, 19.0, 400)

@@ -53,7 +53,7 @@ def test_round_trip_gives_the_same_filters(tmp_path):
     ('format = "lvctl-filter"\nversion = 1\n[[channels.gps]]\nkind = "low_pass_1"\n'
      'corner_hz = 1.0\n', "channels.gps"),
     ('format = "lvctl-filter"\nversion = 1\ncolour = 1\n', "colour"),
-    ('format = "lvctl-filter"\nversion = 1\n[[forward]\n', "not valid TOML"),
+    ('format = "lvctl-filter"\nversion = 1\n[[forward]\n', "TOML syntax error"),
 ])
 def test_bad_files_name_file_field_and_value(tmp_path, text, needle):
     p = tmp_path / "bad.toml"
@@ -65,7 +65,7 @@ def test_bad_files_name_file_field_and_value(tmp_path, text, needle):
 
 
 def test_missing_file(tmp_path):
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match=r"none\.toml: no such file"):
         read_filter(tmp_path / "none.toml")
 
 

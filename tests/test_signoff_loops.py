@@ -12,6 +12,7 @@ from lvctl.filters import bilinear, lag_1, lead_lag, notch, realise
 from lvctl.models import linearize
 from lvctl.stability import loop_response, margins, sampled_loop
 from lvctl.signoff.slices import SignoffSpec, slice_margins
+from lvctl.signoff.requirements import Requirements
 from lvctl.signoff.loops import MEASUREMENTS, plant_modes, sampled_loops
 
 T = 0.025
@@ -139,7 +140,7 @@ def test_requirement_checks_flag_the_unfiltered_vehicle(case):
                                 "stabilised (rate gyro and accelerometer pick it up at +20 dB)"
     # a gain-policy requirement can only add failures
     strict = slice_margins(sampled_loops(lm, sched, sample_time_s=T),
-                           spec=SignoffSpec(bending_policy="gain"))
+                           spec=SignoffSpec(requirements=Requirements(bending_policy="gain")))
     assert len(strict.failures()) >= len(res.failures())
 
 
@@ -172,7 +173,8 @@ def test_drift_root_of_the_drift_minimum_law(case):
                        channel_filters={"a_acc": low_pass_1(corner_hz=0.02)},
                        filter=notch(freq_hz=1.25, depth_db=-30.0, width_hz=1.2))
     res = slice_margins(sl)
-    strict = slice_margins(sl, spec=SignoffSpec(drift_tolerance_rad_s=0.0))
+    strict = slice_margins(sl, spec=SignoffSpec(
+        requirements=Requirements(drift_tolerance_rad_s=0.0)))
     for k, (s, s0) in enumerate(zip(res.slices, strict.slices, strict=True)):
         A, B, C = sl.A[k], sl.B[k], sl.C[k]
         s_roots = np.log(np.linalg.eigvals(A - B @ C).astype(complex)) / T  # 1 + L = 0

@@ -8,7 +8,7 @@ from lvctl.errors import InputError
 
 
 def test_linear_closed_form():
-    a, b = 5.0, 0.004  # w = a + b h
+    a, b = 5.0, 0.003  # w = a + b h (155 m/s at 50 km: inside the 200 m/s bound)
     c, V0, d = 300.0, 200.0, 10.0  # h = 1000 + c t, V = V0 + d t
     prof = WindProfile(np.array([0.0, 50_000.0]), np.array([a, a + b * 50_000.0]))
     t = np.linspace(0.0, 60.0, 61)

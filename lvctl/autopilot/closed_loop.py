@@ -180,7 +180,8 @@ def mori_polynomials(
 
     In physical gains at any accelerometer station,
     ``V k B0 = (a0 - g2*Z_theta)*Lambda + Z_theta*(mu_alpha - mu_beta*b0)``;
-    Mori's eq. 21 is this with his sign of ``Z_theta``.
+    Mori's eq. 21 is this times -1 with his sign of ``beta`` (his ``Z_beta = +T_c/M``,
+    so his ``Lambda`` is minus ours).
 
     References
     ----------

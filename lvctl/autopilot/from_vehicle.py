@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from lvctl.autopilot.coefficients import RigidCoefficients
+from lvctl.errors import InputError
+from lvctl.models.slices import slice_data
 
 __all__ = ["rigid_coefficients"]
 
@@ -33,13 +35,9 @@ def rigid_coefficients(vehicle, trajectory=None, t_s=None) -> RigidCoefficients:
     ----------
     Mori (1999), eq. 6 and 17-19; docs/conventions.md (lvctl's conventions).
     """
-    from lvctl.models.slices import slice_data
-
     if t_s is None:
         traj = trajectory if trajectory is not None else vehicle.nominal
         if traj is None:
-            from lvctl.errors import InputError
-
             raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory; "
                              "pass trajectory= or t_s=")
         t_s = np.asarray(traj.t_s, dtype=float)

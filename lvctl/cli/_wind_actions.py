@@ -19,6 +19,7 @@ from lvctl.env.wind.mori import band_statistics, mori_profile
 from lvctl.env.wind.profile import uniform_grid
 from lvctl.env.wind.spectrum import VonKarmanSpectrum
 from lvctl.env.wind.split import RawinsondeResponse, split_profile
+from lvctl.core.limits import require_memory
 from lvctl.errors import InputError
 from lvctl.io.atomic import atomic_write_dir
 from lvctl.io.table import write_table
@@ -80,6 +81,11 @@ def _split(args) -> int:
 def _ensemble(args) -> int:
     if args.n < 1:
         raise InputError(f"--n must be >= 1, got {args.n}")
+    n_alt = (args.top_km - args.bottom_km) * 1000.0 / args.step_m + 1
+    # the ensemble, its FFT work arrays and the CSV text: about 6 doubles a point
+    require_memory(6 * 8.0 * args.n * max(n_alt, 1.0),
+                   f"--n {args.n} profiles x {n_alt:.0f} altitudes (--bottom-km "
+                   f"{args.bottom_km:g} to --top-km {args.top_km:g} at --step-m {args.step_m:g})")
     h = uniform_grid(args.bottom_km * 1000.0, args.top_km * 1000.0, args.step_m)
     spec = VonKarmanSpectrum(args.sigma_m_s, args.length_m, args.shape)
     mean = read_profile(args.mean) if args.mean is not None else None
@@ -104,7 +110,6 @@ def _ensemble(args) -> int:
                 f"stationarity Bartlett p = {sc.bartlett_p:.3f}")
     print(msg)
     return 0
-
 
 
 def _plot(args) -> int:

@@ -14,6 +14,10 @@ from __future__ import annotations
 
 import argparse
 
+from lvctl.cli._types import SEED, count, real, schedule_covers
+
+from lvctl.cli._requirements import add_requirement_args, requirements_from_args
+
 __all__ = ["register", "run"]
 
 
@@ -32,26 +36,29 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--table", help="design table CSV (default: beside --out)")
     p.add_argument("--method", choices=("signoff", "windows"), default="signoff",
                    help="score candidates on the full sign-off checks, or on mode windows")
-    p.add_argument("--slices", type=int, default=8, help="time slices the filter is designed on")
-    p.add_argument("--t-start", type=float, help="first slice [s] (default: schedule start)")
-    p.add_argument("--t-end", type=float, help="last slice [s] (default: schedule end)")
-    p.add_argument("--sample-time-s", type=float, default=0.025,
+    p.add_argument("--slices", type=count(2, 10_000), default=8,
+                   help="time slices the filter is designed on")
+    p.add_argument("--t-start", type=real(), help="first slice [s] (default: schedule start)")
+    p.add_argument("--t-end", type=real(), help="last slice [s] (default: schedule end)")
+    p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True), default=0.025,
                    help="control period T_c [s]")
-    p.add_argument("--accelerometer-filter-hz", type=float, default=0.02,
+    p.add_argument("--accelerometer-filter-hz", type=real(lo=0.0), default=0.02,
                    help="low-pass corner on the accelerometer (0: none)")
-    p.add_argument("--accelerometer-damping", type=float,
+    p.add_argument("--accelerometer-damping", type=real(lo=0.0, lo_open=True),
                    help="second-order accelerometer low-pass with this damping "
                         "(default: first order)")
     p.add_argument("--second-lead", action="store_true",
                    help="template with a second lead/lag section")
-    p.add_argument("--modes", type=int, help="bending modes kept (default: the vehicle's)")
+    p.add_argument("--modes", type=count(0, 100),
+                   help="bending modes kept (default: the vehicle's)")
     p.add_argument("--no-dispersions", action="store_true", help="nominal plant only")
-    p.add_argument("--maxiter", type=int, default=40,
+    p.add_argument("--maxiter", type=count(1, 100_000), default=40,
                    help="differential-evolution generations")
-    p.add_argument("--popsize", type=int, default=10,
+    p.add_argument("--popsize", type=count(1, 1000), default=10,
                    help="differential-evolution population per parameter")
-    p.add_argument("--seed", type=int, default=0,
+    p.add_argument("--seed", type=SEED, default=0,
                    help="seed of the search (same seed, same design)")
+    add_requirement_args(p)
     p.set_defaults(func=run)
 
 
@@ -64,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.autopilot import GainSchedule
     from lvctl.errors import InputError
     from lvctl.design.filter_file import FilterFile, FilterSection, write_filter
-    from lvctl.io import write_table
+    from lvctl.io import atomic_outputs, write_table
     from lvctl.design.templates import (
         DEFAULT_DISPERSIONS,
         design_bending_filter,
@@ -90,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     if not (traj.t_s[0] <= t0 < t1 <= traj.t_s[-1]):
         raise InputError(f"need {traj.t_s[0]:g} <= --t-start < --t-end <= {traj.t_s[-1]:g} s "
                          f"(got {t0}, {t1})")
+    schedule_covers(sched, t0, t1, args.schedule)
     t = np.linspace(t0, t1, args.slices)
     chan_sec = {}
     chan = {}
@@ -106,7 +114,8 @@ def run(args: argparse.Namespace) -> int:
         d = design_bending_filter(vehicle, sched, t, template=tpl, channel_filters=chan,
                                   dispersions=disp, sample_time_s=args.sample_time_s,
                                   n_modes=args.modes, maxiter=args.maxiter,
-                                  popsize=args.popsize, seed=args.seed)
+                                  popsize=args.popsize, seed=args.seed,
+                                  requirements=requirements_from_args(args))
         params, worst, meets = d.params, float(d.worst_slack), bool(d.meets)
         n_stable, n_loops = int(d.table["closed_loop_stable"].sum()), len(d.table["time_s"])
         n_eval = d.n_evaluations
@@ -115,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         loops = [sampled_loops(lm, sched, channel_filters=chan,
                                sample_time_s=args.sample_time_s) for lm in plants.values()]
         d = search_filter(loops, tpl, maxiter=args.maxiter, popsize=args.popsize,
-                          seed=args.seed)
+                          seed=args.seed, requirements=requirements_from_args(args))
         params, worst = d.params, d.worst_slack
         meets = bool(worst >= 0 and d.stable.all())
         n_stable, n_loops, n_eval = int(d.stable.sum()), int(d.stable.size), d.n_evaluations
@@ -128,14 +137,17 @@ def run(args: argparse.Namespace) -> int:
                 "dispersions": ", ".join(x.name for x in disp),
                 "worst_slack": float(worst), "meets": meets, "closed_loops_stable": n_stable,
                 "loops": n_loops, "evaluations": int(n_eval)})
-    out = write_filter(args.out, ff)
+    out = Path(args.out)
     written = [str(out)]
-    if args.method == "windows":
-        tab = Path(args.table) if args.table else out.with_suffix(".csv")
-        cols = {k: np.where(np.isfinite(v), v, -999.0) for k, v in d.table.items()}
-        write_table(tab, cols, comment="lvctl filter-design table (-999: no crossover)",
-                    meta={"dispersion_index": ", ".join(d.dispersions)})
-        written.append(str(tab))
+    with atomic_outputs() as outs:  # the filter and its table, or neither
+        write_filter(outs.path(out), ff)
+        if args.method == "windows":
+            tab = Path(args.table) if args.table else out.with_suffix(".csv")
+            cols = {k: np.where(np.isfinite(v), v, -999.0) for k, v in d.table.items()}
+            write_table(outs.path(tab), cols,
+                        comment="lvctl filter-design table (-999: no crossover)",
+                        meta={"dispersion_index": ", ".join(d.dispersions)})
+            written.append(str(tab))
     print(f"{vehicle.name}: {n_loops} loops ({len(t)} slices {t0:g}-{t1:g} s x {len(disp)} "
           f"dispersions), {n_eval} filter evaluations ({args.method})")
     print(f"  worst slack {worst:+.3f}; closed loops stable {n_stable}/{n_loops}; "

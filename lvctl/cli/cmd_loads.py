@@ -25,6 +25,8 @@ stations), ``exceedance.png`` and ``envelope.png``.
 from __future__ import annotations
 
 import argparse
+
+from lvctl.cli._types import SEED, count, real, schedule_covers, time_window
 import sys
 from pathlib import Path
 
@@ -57,18 +59,19 @@ def register(subparsers) -> None:
     p.add_argument("--filter", type=Path,
                    help="filter file (lvctl-filter TOML, e.g. from lvctl filter-design); "
                         "replaces the lag filter")
-    p.add_argument("--seed", type=int, default=1, help="seed of generated profiles")
-    p.add_argument("--sigma-m-s", type=float, default=6.0, help="generated profiles: sigma")
-    p.add_argument("--length-m", type=float, default=1500.0, help="generated profiles: L")
-    p.add_argument("--t-start", type=float,
+    p.add_argument("--seed", type=SEED, default=1, help="seed of generated profiles")
+    p.add_argument("--sigma-m-s", type=real(lo=0.0), default=6.0, help="generated profiles: sigma")
+    p.add_argument("--length-m",
+                   type=real(lo=0.0, lo_open=True), default=1500.0, help="generated profiles: L")
+    p.add_argument("--t-start", type=real(),
                    help="start time, s (default: when q first reaches 10 %% of max q)")
-    p.add_argument("--t-end", type=float, help="end time, s (default trajectory end)")
-    p.add_argument("--dt", type=float, default=0.01, help="simulation step, s")
-    p.add_argument("--ramp-s", type=float, default=5.0,
+    p.add_argument("--t-end", type=real(), help="end time, s (default trajectory end)")
+    p.add_argument("--dt", type=real(lo=0.0, lo_open=True), default=0.01, help="simulation step, s")
+    p.add_argument("--ramp-s", type=real(lo=0.0), default=5.0,
                    help="fade the winds in over this time, left out of the peaks (s)")
-    p.add_argument("--n-modes", type=int, help="bending modes kept")
+    p.add_argument("--n-modes", type=count(0, 100), help="bending modes kept")
     p.add_argument("--scheduler", help="Dask scheduler address (default in-process)")
-    p.add_argument("--chunk-size", type=int, help="profiles per chunk")
+    p.add_argument("--chunk-size", type=count(1, 1_000_000), help="profiles per chunk")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
     p.set_defaults(func=run)
 
@@ -84,8 +87,8 @@ def _winds(args):
     spec = str(args.winds)
     if spec.isdigit():
         n = int(spec)
-        if n < 1:
-            raise InputError(f"--winds {spec}: need at least one profile")
+        if not 1 <= n <= 100_000:
+            raise InputError(f"--winds {spec}: need 1 to 100000 generated profiles")
         base = example_ensemble()
         return generate_ensemble(
             n, spectrum=VonKarmanSpectrum(sigma_m_s=args.sigma_m_s, length_m=args.length_m),
@@ -135,16 +138,19 @@ def run(args: argparse.Namespace) -> int:
         filters = ffile.filter_set()
         vehicle = ffile.flown_on(vehicle)  # the design's rate-gyro blend, if any
     ens = _winds(args)
+    if vehicle.nominal is None:
+        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory ([nominal])")
     t_nom = np.asarray(vehicle.nominal.t_s, dtype=float)
-    if args.t_start is None:
-        q = np.asarray(vehicle.nominal.q_Pa, dtype=float)
-        t0 = float(t_nom[np.argmax(q >= 0.1 * q.max())])
-    else:
-        t0 = args.t_start
-    t1 = t_nom[-1] if args.t_end is None else args.t_end
+    q = np.asarray(vehicle.nominal.q_Pa, dtype=float)
+    t0, t1 = time_window(args, float(t_nom[0]), float(t_nom[-1]),
+                         start=float(t_nom[np.argmax(q >= 0.1 * q.max())]),
+                         what=f"the nominal trajectory of {vehicle.name}")
+    if args.schedule is not None:
+        schedule_covers(gains, t0, t1, args.schedule)
     n = int(np.floor((t1 - t0) / args.dt + 1e-9))
-    if not (args.dt > 0) or n < 1:
-        raise InputError(f"--dt {args.dt} with times {t0}-{t1} s gives no steps")
+    if n < 1 or n > 10_000_000:
+        raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "
+                         f"{n} steps (need 1 to 10000000)")
     model = load_model(vehicle, gains=gains, filters=filters, t_span=(t0, t0 + n * args.dt),
                        dt_s=args.dt, n_modes=args.n_modes)
     div = divergence(model)

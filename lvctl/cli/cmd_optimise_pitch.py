@@ -10,6 +10,8 @@ writes nothing.
 from __future__ import annotations
 
 import argparse
+
+from lvctl.cli._types import count, real
 import math
 
 __all__ = ["register", "run"]
@@ -33,27 +35,29 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--plot", help="also write a PNG plot of program and trajectory")
     for name, unit in (("target-altitude", "m"), ("target-speed", "m-s"),
                        ("target-perigee", "m"), ("target-apogee", "m")):
-        p.add_argument(f"--{name}-{unit}", type=float, help=f"override the mission {name}")
-    p.add_argument("--target-gamma-deg", type=float, help="override the burnout flight-path angle")
+        p.add_argument(f"--{name}-{unit}", type=real(lo=0.0, lo_open=True, hi=1e8),
+                       help=f"override the mission {name}")
+    p.add_argument("--target-gamma-deg", type=real(lo=-90.0, hi=90.0),
+                   help="override the burnout flight-path angle")
     p.add_argument("--target-kind", choices=("burnout", "orbit"),
                    help="target kind (default: the vehicle's [mission] target)")
-    p.add_argument("--target-stage", type=int,
+    p.add_argument("--target-stage", type=count(0, 100),
                    help="stage whose burn ends at the target (default: the mission's)")
-    p.add_argument("--max-q-pa", type=float,
+    p.add_argument("--max-q-pa", type=real(lo=0.0, lo_open=True, allow_inf=True),
                    help="dynamic-pressure limit [Pa] (default: the mission's)")
-    p.add_argument("--max-q-alpha-pa-deg", type=float,
+    p.add_argument("--max-q-alpha-pa-deg", type=real(lo=0.0, lo_open=True, allow_inf=True),
                    help="q-alpha limit [Pa deg] (default: the mission's)")
-    p.add_argument("--max-axial-accel-m-s2", type=float,
+    p.add_argument("--max-axial-accel-m-s2", type=real(lo=0.0, lo_open=True, allow_inf=True),
                    help="axial-acceleration limit [m/s2] (default: the mission's)")
-    p.add_argument("--kick-start-min-s", type=float,
+    p.add_argument("--kick-start-min-s", type=real(lo=0.0),
                    help="earliest kick-turn start [s] (default: the mission's)")
-    p.add_argument("--kick-start-max-s", type=float,
+    p.add_argument("--kick-start-max-s", type=real(lo=0.0),
                    help="latest kick-turn start [s] (default: the mission's)")
-    p.add_argument("--zero-lift-q-fraction", type=float, default=0.1,
+    p.add_argument("--zero-lift-q-fraction", type=real(lo=0.0, lo_open=True, hi=1.0), default=0.1,
                    help="end the zero-lift turn when q has fallen to this fraction of its peak")
-    p.add_argument("--zero-lift-end-s", type=float,
+    p.add_argument("--zero-lift-end-s", type=real(),
                    help="end the zero-lift turn at this time instead")
-    p.add_argument("--n-intervals", type=int, default=120,
+    p.add_argument("--n-intervals", type=count(10, 5000), default=120,
                    help="shooting intervals (the grid of the step pitch-rate program)")
     p.add_argument("--fixed-cutoff", action="store_true",
                    help="burn to burnout (no early cutoff)")
@@ -62,11 +66,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _read_wind(path: str):
-    from lvctl.io import read_table
+    """The in-plane mean wind (checked like every wind file: speeds, altitudes, rows)."""
+    from lvctl.env.wind.measured import read_profile
 
-    tab = read_table(path, required=("altitude_m", "wind_m_s"), min_rows=2)
-    tab.require_increasing("altitude_m")
-    return tab["altitude_m"], tab["wind_m_s"]
+    prof = read_profile(path)
+    return prof.altitude_m, prof.wind_m_s
 
 
 def run(args: argparse.Namespace) -> int:
@@ -100,15 +104,17 @@ def run(args: argparse.Namespace) -> int:
         kw.update(zero_lift_end="time", zero_lift_end_s=args.zero_lift_end_s)
     options = AscentOptions(**kw)
     sol = optimise_ascent(vehicle, wind=wind, options=options)  # SolveError -> exit 3
-    sol.to_csv(args.out)
-    if args.nodes_out:
-        sol.to_csv(args.nodes_out, series="nodes")
-    if args.program_out:
-        sol.program.to_csv(args.program_out)
-    if args.plot:
-        from lvctl.plot.trajectory import plot_ascent
+    from lvctl.io import atomic_outputs
+    from lvctl.plot.trajectory import plot_ascent
 
-        plot_ascent(sol, path=args.plot)
+    with atomic_outputs() as outs:  # every output, or none
+        sol.to_csv(outs.path(args.out))
+        if args.nodes_out:
+            sol.to_csv(outs.path(args.nodes_out), series="nodes")
+        if args.program_out:
+            sol.program.to_csv(outs.path(args.program_out))
+        if args.plot:
+            plot_ascent(sol, path=outs.path(args.plot))
     f = sol.final
     print(f"{vehicle.name}: kick {sol.times['t_kick_s']:.2f}-{sol.times['t_kick_end_s']:.2f} s "
           f"at {math.degrees(sol.kick_rate_rad_s):.3f} deg/s; zero-lift "

@@ -20,6 +20,8 @@ References
 from __future__ import annotations
 
 import argparse
+
+from lvctl.cli._types import count
 from pathlib import Path
 
 import numpy as np
@@ -41,9 +43,12 @@ def register(subparsers) -> None:
     p.add_argument("--feed", metavar="FEED.toml",
                    help="feed-system file (default: the bundled one of a bundled vehicle)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
-    p.add_argument("--times", type=int, default=9, help="flight times per mode (default 9)")
-    p.add_argument("--map-times", type=int, default=7, help="map flight times (default 7)")
-    p.add_argument("--map-bubbles", type=int, default=13, help="map bubble points (default 13)")
+    p.add_argument("--times", type=count(1, 1000), default=9,
+                   help="flight times per mode (default 9)")
+    p.add_argument("--map-times", type=count(1, 1000), default=7,
+                   help="map flight times (default 7)")
+    p.add_argument("--map-bubbles", type=count(2, 1000), default=13,
+                   help="map bubble points (default 13)")
     p.add_argument("--no-plots", action="store_true", help="write tables only")
     p.set_defaults(func=run)
 

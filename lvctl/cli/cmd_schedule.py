@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+
+from lvctl.cli._types import count, real, time_window
 from pathlib import Path
 
 import numpy as np
@@ -24,23 +26,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--law", default="drift-minimum",
                    choices=("attitude", "drift-minimum", "load-relief", "alpha"),
                    help="control law (default: drift-minimum)")
-    p.add_argument("--omega-c", type=float, nargs="+", default=[0.8],
+    p.add_argument("--omega-c", type=real(lo=0.0, lo_open=True), nargs="+", default=[0.8],
                    help="target rigid frequency [rad/s]: one value, or values at --t-table")
-    p.add_argument("--zeta-c", type=float, nargs="+", default=[0.5],
+    p.add_argument("--zeta-c", type=real(lo=0.0, lo_open=True), nargs="+", default=[0.5],
                    help="target damping: one value, or values at --t-table")
-    p.add_argument("--t-table", type=float, nargs="+",
+    p.add_argument("--t-table", type=real(), nargs="+",
                    help="flight times [s] of multi-valued --omega-c / --zeta-c tables")
     p.add_argument("--targets", help="filter file whose [schedule] table gives the law and the "
                    "omega_c / zeta_c targets (lvctl codesign); replaces --law, --omega-c, "
                    "--zeta-c, --t-table and keeps the slice designs unfitted (the targets were "
                    "searched for them)")
-    p.add_argument("--slices", type=int, default=150, help="number of time slices")
-    p.add_argument("--t-start", type=float, help="first slice [s] (default: trajectory start)")
-    p.add_argument("--t-end", type=float, help="last slice [s] (default: trajectory end)")
-    p.add_argument("--accelerometer-station-m", type=float,
+    p.add_argument("--slices", type=count(2, 100_000), default=150, help="number of time slices")
+    p.add_argument("--t-start", type=real(), help="first slice [s] (default: trajectory start)")
+    p.add_argument("--t-end", type=real(), help="last slice [s] (default: trajectory end)")
+    p.add_argument("--accelerometer-station-m", type=real(lo=0.0),
                    help="accelerometer station for the design (default: the vehicle's)")
-    p.add_argument("--blend", type=float, help="load-relief blend (0 attitude hold, 1 full)")
-    p.add_argument("--b0", type=float, help="angle-of-attack gain for --law alpha")
+    p.add_argument("--blend", type=real(), help="load-relief blend (0 attitude hold, 1 full)")
+    p.add_argument("--b0", type=real(), help="angle-of-attack gain for --law alpha")
     p.add_argument("--no-fit", action="store_true", help="keep the slice designs unsmoothed")
     p.add_argument("--out", required=True, help="output CSV")
     p.add_argument("--plot", help="PNG of gains and roots (default: beside --out)")
@@ -55,7 +57,11 @@ def _target(values, t_table, name):
         return float(values[0])
     if t_table is None or len(t_table) != len(values):
         raise InputError(f"--{name}: {len(values)} values need --t-table with as many times")
-    return target_table(t_table, values, name=name)
+    try:
+        return target_table(t_table, values, name=name)
+    except InputError as exc:
+        raise InputError(f"--{name} with --t-table {' '.join(f'{t:g}' for t in t_table)}: "
+                         f"{exc}") from None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -63,6 +69,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.autopilot import design_schedule, rigid_coefficients
     from lvctl.errors import InputError
     from lvctl.models import read_trajectory
+    from lvctl.io import atomic_outputs
     from lvctl.plot.autopilot import plot_schedule
     from lvctl.vehicle import load_vehicle
 
@@ -71,11 +78,15 @@ def run(args: argparse.Namespace) -> int:
     if traj is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give --trajectory")
     t_tab = np.asarray(traj.t_s, dtype=float)
-    t0 = args.t_start if args.t_start is not None else float(t_tab[0])
-    t1 = args.t_end if args.t_end is not None else float(t_tab[-1])
-    if args.slices < 2 or not t1 > t0:
-        raise InputError(f"need --slices >= 2 and --t-end > --t-start (got {args.slices}, "
-                         f"{t0}, {t1})")
+    t0, t1 = time_window(args, float(t_tab[0]), float(t_tab[-1]),
+                         what=f"the trajectory of {args.trajectory or vehicle.name}")
+    if args.t_table and (min(args.t_table) > t1 or max(args.t_table) < t0):
+        raise InputError(f"--t-table {' '.join(f'{x:g}' for x in args.t_table)}: the target "
+                         f"table does not reach the slices, {t0:g}-{t1:g} s")
+    length = float(vehicle.geometry.length_m)
+    if args.accelerometer_station_m is not None and args.accelerometer_station_m > length:
+        raise InputError(f"--accelerometer-station-m {args.accelerometer_station_m:g} is off the "
+                         f"body of {vehicle.name} [0, {length:g}] m")
     t = np.linspace(t0, t1, args.slices)
     law = args.law
     if args.targets:
@@ -101,9 +112,10 @@ def run(args: argparse.Namespace) -> int:
                                 zeta_c=_target(args.zeta_c, args.t_table, "zeta-c"), law=law,
                                 **kwargs)
     out = Path(args.out)
-    sched.to_csv(out)
     png = Path(args.plot) if args.plot else out.with_suffix(".png")
-    plot_schedule(sched, png)
+    with atomic_outputs() as outs:  # the table and its plot, or neither
+        sched.to_csv(outs.path(out))
+        plot_schedule(sched, outs.path(png))
     dev = sched.deviations()
     print(f"{vehicle.name}: {law} schedule at {t.size} slices, {t0:g}-{t1:g} s")
     print(f"  fitted gains against targets: omega {100 * dev['omega_rel']:.2f} % max, "

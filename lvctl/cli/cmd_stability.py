@@ -7,7 +7,11 @@ requirement failed, 2 bad input (via :mod:`lvctl.cli.main`).
 from __future__ import annotations
 
 import argparse
+
+from lvctl.cli._types import count, real, schedule_covers
 import sys
+
+from lvctl.cli._requirements import add_requirement_args, requirements_from_args
 
 __all__ = ["register", "run"]
 
@@ -24,49 +28,35 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("vehicle", help="vehicle file or bundled name")
     p.add_argument("--schedule", required=True, help="gain schedule CSV (lvctl schedule)")
     p.add_argument("--filter", help="filter file (TOML, format lvctl-filter)")
-    p.add_argument("--slices", type=int, default=50, help="number of time slices (default 50)")
-    p.add_argument("--t-start", type=float, help="first slice [s] (default: schedule start)")
-    p.add_argument("--t-end", type=float, help="last slice [s] (default: schedule end)")
-    p.add_argument("--sample-time-s", type=float,
+    p.add_argument("--slices", type=count(1, 10_000), default=50,
+                   help="number of time slices (default 50)")
+    p.add_argument("--t-start", type=real(), help="first slice [s] (default: schedule start)")
+    p.add_argument("--t-end", type=real(), help="last slice [s] (default: schedule end)")
+    p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
                    help="control period T_c [s] (default: the filter file's, else 0.025)")
-    p.add_argument("--delay-s", type=float, default=0.0, help="computation delay [s]")
-    p.add_argument("--modes", type=int, help="bending modes kept (default: the vehicle's)")
+    p.add_argument("--delay-s", type=real(lo=0.0), default=0.0, help="computation delay [s]")
+    p.add_argument("--modes", type=count(0, 100),
+                   help="bending modes kept (default: the vehicle's)")
     p.add_argument("--no-slosh", action="store_true", help="leave out the slosh masses")
-    p.add_argument("--blend-error", type=float,
+    p.add_argument("--blend-error", type=real(lo=0.0, hi=0.9),
                    help="with --dispersions and a filter that blends rate gyros: also each "
                         "case with the blend weights off by -/+ this fraction (default: the "
                         "filter's design blend_error, else 0.1; 0: none)")
-    p.add_argument("--slosh-damping", type=float,
+    p.add_argument("--slosh-damping", type=real(lo=0.0, lo_open=True, hi=1.0),
                    help="damping ratio of every slosh mass (e.g. what the tanks' baffles "
                         "must give; default: the vehicle's)")
     p.add_argument("--dispersions", action="store_true",
                    help="also sign off the low / high dispersion cases")
-    g = p.add_argument_group("requirements")
-    g.add_argument("--gm-db", type=float, default=6.0, help="|GM| at every phase crossover")
-    g.add_argument("--pm-deg", type=float, default=30.0, help="|PM| at every gain crossover")
-    g.add_argument("--mode-gain-db", type=float, default=-6.0,
-                   help="gain stabilisation: peak loop gain at most this")
-    g.add_argument("--phase-window-deg", type=float, nargs=2, default=(-60.0, 60.0),
-                   metavar=("LO", "HI"), help="phase stabilisation window of the loop phase")
-    g.add_argument("--bending-policy", choices=("either", "gain", "phase"), default="either",
-                   help="bending modes must be gain or phase stabilised (either), or one")
-    g.add_argument("--check-slosh", action="store_true",
-                   help="require slosh modes gain or phase stabilised too")
-    g.add_argument("--min-delay-margin-s", type=float, default=0.0,
-                   help="required delay margin [s] (0: not checked)")
-    g.add_argument("--min-disk-margin", type=float, default=0.0,
-                   help="required disk margin (0: not checked)")
-    g.add_argument("--drift-tolerance-rad-s", type=float, default=5e-3,
-                   help="accepted |drift root| of the drift-minimum law")
+    add_requirement_args(p)
     q = p.add_argument_group("guidance loop (Mori Fig. 13)")
     q.add_argument("--no-guidance", action="store_true", help="skip the multirate check")
-    q.add_argument("--guidance-ratio", type=int, default=20, help="N = T_g / T_c")
-    q.add_argument("--guidance-omega-rad-s", type=float,
+    q.add_argument("--guidance-ratio", type=count(1, 1000), default=20, help="N = T_g / T_c")
+    q.add_argument("--guidance-omega-rad-s", type=real(lo=0.0, lo_open=True),
                    help="drift-guidance bandwidth (default: the filter file's "
                         "[schedule] guidance_omega_rad_s, else 0.1)")
-    q.add_argument("--guidance-damping", type=float, default=0.7,
+    q.add_argument("--guidance-damping", type=real(lo=0.0, lo_open=True), default=0.7,
                    help="damping of the drift-guidance pair")
-    q.add_argument("--guidance-q-pa", type=float, default=2000.0,
+    q.add_argument("--guidance-q-pa", type=real(lo=0.0), default=2000.0,
                    help="slices after max q below this dynamic pressure get the guidance check")
     p.add_argument("--report", required=True, help="output folder")
     p.add_argument("--no-plots", action="store_true",
@@ -80,7 +70,6 @@ def run(args: argparse.Namespace) -> int:
 
     from lvctl.autopilot import GainSchedule
     from lvctl.errors import InputError
-    from lvctl.signoff.requirements import Requirements
     from lvctl.design.filter_file import read_filter
     from lvctl.signoff.slices import SignoffSpec
     from lvctl.design.templates import DEFAULT_DISPERSIONS, design_cases
@@ -105,6 +94,8 @@ def run(args: argparse.Namespace) -> int:
         ff.sample_time_s if ff and ff.sample_time_s else 0.025)
     if not (np.isfinite(T) and T > 0):
         raise InputError(f"--sample-time-s {T!r} must be > 0")
+    if ff:
+        ff.check_sampling(T)
     if ff and ff.sample_time_s and abs(ff.sample_time_s - T) > 1e-12:
         print(f"lvctl stability: note: filter {args.filter} was designed for T_c = "
               f"{ff.sample_time_s:g} s; signing off at {T:g} s", file=sys.stderr)
@@ -122,14 +113,9 @@ def run(args: argparse.Namespace) -> int:
     if args.slices < 1 or not t1 >= t0 or t0 < tt[0] or t1 > tt[-1]:
         raise InputError(f"need --slices >= 1 and {tt[0]:g} <= --t-start <= --t-end <= "
                          f"{tt[-1]:g} s (got {args.slices}, {t0}, {t1})")
+    schedule_covers(sched, t0, t1, args.schedule)
     t = np.linspace(t0, t1, args.slices) if args.slices > 1 else np.array([t0])
-    req = Requirements(gain_margin_db=args.gm_db, phase_margin_deg=args.pm_deg,
-                       mode_gain_db=args.mode_gain_db,
-                       phase_window_deg=tuple(args.phase_window_deg))
-    spec = SignoffSpec(requirements=req, bending_policy=args.bending_policy,
-                       check_slosh=args.check_slosh, min_delay_margin_s=args.min_delay_margin_s,
-                       min_disk_margin=args.min_disk_margin,
-                       drift_tolerance_rad_s=args.drift_tolerance_rad_s)
+    spec = SignoffSpec(requirements=requirements_from_args(args))
     wg = args.guidance_omega_rad_s
     if wg is None:
         wg = (ff.schedule.guidance_omega_rad_s if ff and ff.schedule

@@ -14,6 +14,9 @@ Examples::
 from __future__ import annotations
 
 import argparse
+import sys
+
+from lvctl.cli._types import SEED, count, real
 from pathlib import Path
 
 __all__ = ["register", "run"]
@@ -25,49 +28,60 @@ def register(subparsers) -> None:
     sub = p.add_subparsers(dest="wind_action", metavar="ACTION")
 
     s = sub.add_parser("synth", help="write a synthetic design wind profile (altitude_m,wind_m_s)")
-    s.add_argument("--peak-km", type=float, required=True, help="peak altitude, km")
-    s.add_argument("--percentile", type=float, default=95.0, help="probability level, percent")
+    s.add_argument("--peak-km", type=real(lo=0.0, hi=100.0), required=True,
+                   help="peak altitude, km")
+    s.add_argument("--percentile", type=real(lo=0.0, lo_open=True, hi=99.99), default=95.0,
+                   help="probability level, percent")
     s.add_argument("--gust", action="store_true", help="superimpose the 1-cosine gust (envelope)")
     s.add_argument("--method", choices=("envelope", "mori", "reversal"), default="envelope",
                    help="MSFC envelope, Mori's synthetic profile, or Baron's shear reversal")
-    s.add_argument("--azimuth-deg", type=float, default=90.0, help="launch azimuth (mori)")
+    s.add_argument("--azimuth-deg", type=real(), default=90.0, help="launch azimuth (mori)")
     s.add_argument("--ensemble", type=Path, help="folder of measured soundings (mori)")
     s.add_argument("--side", choices=("high", "low"), default="high", help="mori level side")
-    s.add_argument("--wavelength-m", type=float, default=3048.0, help="reversal wavelength")
-    s.add_argument("--max-m-s", type=float, default=30.48, help="reversal peak speed")
-    s.add_argument("--step-m", type=float, default=25.0, help="output altitude step")
+    s.add_argument("--wavelength-m", type=real(lo=0.0, lo_open=True), default=3048.0,
+                   help="reversal wavelength")
+    s.add_argument("--max-m-s", type=real(lo=0.0, hi=200.0), default=30.48,
+                   help="reversal peak speed")
+    s.add_argument("--step-m",
+                   type=real(lo=0.1), default=25.0, help="output altitude step")
     s.add_argument("--out", type=Path, required=True, help="output CSV")
     s.set_defaults(wind_func="_synth")
 
     sp = sub.add_parser("split", help="split a profile into filtered and turbulence parts")
     sp.add_argument("profile", type=Path, help="profile CSV")
-    sp.add_argument("--azimuth-deg", type=float, help="launch azimuth (vector files)")
-    sp.add_argument("--step-m", type=float, default=25.0, help="resampling step")
-    sp.add_argument("--averaging-m", type=float, default=600.0, help="rawinsonde averaging")
+    sp.add_argument("--azimuth-deg", type=real(), help="launch azimuth (vector files)")
+    sp.add_argument("--step-m",
+                    type=real(lo=0.1), default=25.0, help="resampling step")
+    sp.add_argument("--averaging-m", type=real(lo=0.0, hi=1e5), default=600.0,
+                    help="rawinsonde averaging")
     sp.add_argument("--shape", choices=("running-mean", "gaussian"), default="running-mean",
                     help="averaging kernel of the rawinsonde response")
     sp.add_argument("--out", type=Path, required=True, help="output folder")
     sp.set_defaults(wind_func="_split")
 
     e = sub.add_parser("ensemble", help="generate a seeded random ensemble with a target PSD")
-    e.add_argument("--n", type=int, default=1000, help="number of profiles")
-    e.add_argument("--seed", type=int, default=1, help="seed (same seed, same ensemble)")
-    e.add_argument("--sigma-m-s", type=float, default=2.0, help="von Karman sigma")
-    e.add_argument("--length-m", type=float, default=500.0, help="von Karman scale L")
+    e.add_argument("--n", type=count(1, 1_000_000), default=1000, help="number of profiles")
+    e.add_argument("--seed", type=SEED, default=1, help="seed (same seed, same ensemble)")
+    e.add_argument("--sigma-m-s", type=real(lo=0.0), default=2.0, help="von Karman sigma")
+    e.add_argument("--length-m",
+                   type=real(lo=0.0, lo_open=True), default=500.0, help="von Karman scale L")
     e.add_argument("--shape", choices=("von-karman", "dryden"), default="von-karman",
                    help="turbulence spectrum")
     e.add_argument("--mean", type=Path, help="monthly-mean profile CSV (altitude_m,wind_m_s)")
-    e.add_argument("--bottom-km", type=float, default=2.0, help="lowest altitude [km]")
-    e.add_argument("--top-km", type=float, default=16.0, help="highest altitude [km]")
-    e.add_argument("--step-m", type=float, default=25.0, help="altitude step [m]")
-    e.add_argument("--ascent-speed-m-s", type=float,
+    e.add_argument("--bottom-km", type=real(lo=-0.5, hi=100.0), default=2.0,
+                   help="lowest altitude [km]")
+    e.add_argument("--top-km", type=real(lo=0.0, lo_open=True, hi=100.0), default=16.0,
+                   help="highest altitude [km]")
+    e.add_argument("--step-m",
+                   type=real(lo=0.1), default=25.0, help="altitude step [m]")
+    e.add_argument("--ascent-speed-m-s", type=real(lo=0.0, lo_open=True),
                    help="also write the PSD in flight-time frequency for this ascent speed")
     e.add_argument("--out", type=Path, required=True, help="output folder")
     e.set_defaults(wind_func="_ensemble")
 
     pl = sub.add_parser("plot", help="plot a profile and its shear (PNG, PDF or SVG)")
     pl.add_argument("profile", type=Path, help="profile CSV")
-    pl.add_argument("--azimuth-deg", type=float, help="launch azimuth (vector files)")
+    pl.add_argument("--azimuth-deg", type=real(), help="launch azimuth (vector files)")
     pl.add_argument("--out", type=Path, required=True, help="figure file (profile)")
     pl.add_argument("--shear-out", type=Path, help="figure file (shear)")
     pl.set_defaults(wind_func="_plot")
@@ -78,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the chosen ``wind`` action and return the exit code (2: no action given)."""
     func = getattr(args, "wind_func", None)
     if func is None:
-        args.wind_parser.print_help()
+        args.wind_parser.print_help(sys.stderr)
         return 2
     from lvctl.cli import _wind_actions  # the wind library, imported only when used
 

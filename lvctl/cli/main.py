@@ -2,8 +2,14 @@
 
 Each sub-command lives in its own module ``lvctl/cli/cmd_<name>.py`` exposing
 ``register(subparsers)``; it adds its parser and sets ``func`` (a callable
-taking the parsed namespace and returning the exit code). Exit codes: 0 success,
-1 a requirement checked by the command failed, 2 bad input, 3 solver failure.
+taking the parsed namespace and returning the exit code).
+
+Exit codes: 0 success, 1 a requirement checked by the command failed, 2 bad input
+(including an operating-system error on a path: permission, full disk, a folder where
+a file was asked for), 3 solver failure, 70 an internal error (a bug in lvctl: one line,
+``--debug`` for the traceback), 130 interrupted (SIGINT), 143 terminated (SIGTERM).
+Interrupted and terminated runs leave no temporary files: writes are atomic and the
+temporary names are removed as the exception unwinds.
 """
 
 from __future__ import annotations
@@ -11,12 +17,22 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import signal
 import sys
+import traceback
 from collections.abc import Sequence
 
 from lvctl.errors import LvctlError, SolveError
 
-__all__ = ["main", "build_parser"]
+__all__ = ["main", "build_parser", "Terminated", "EXIT_CODES"]
+
+#: Exit codes of the ``lvctl`` command.
+EXIT_CODES = {"ok": 0, "requirement failed": 1, "bad input": 2, "solver failed": 3,
+              "internal error": 70, "interrupted": 130, "terminated": 143}
+
+
+class Terminated(BaseException):
+    """Raised in the main thread on SIGTERM so that cleanup runs as for Ctrl-C."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -26,8 +42,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lvctl",
         description="Flight-control design for flexible launch vehicles in atmospheric ascent.",
+        epilog="exit codes: 0 ok, 1 a checked requirement failed, 2 bad input, 3 solver "
+               "failed, 70 a bug in lvctl, 130 interrupted, 143 terminated",
     )
     parser.add_argument("--version", action="version", version=f"lvctl {lvctl.__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="print the traceback when lvctl itself fails (a bug)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     import lvctl.cli as pkg
 
@@ -37,24 +57,61 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _os_message(exc: OSError) -> str:
+    what = exc.strerror or type(exc).__name__
+    paths = [str(p) for p in (exc.filename, getattr(exc, "filename2", None)) if p]
+    return f"{' -> '.join(paths)}: {what}" if paths else f"operating-system error: {exc}"
+
+
+def _on_sigterm(signum, frame):  # pragma: no cover - exercised in a subprocess test
+    raise Terminated()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``lvctl`` command line and return its exit code."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
+        parser.print_help(sys.stderr)
         return 2
+    name = f"lvctl {args.command}"
+    old = None
+    try:
+        old = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: leave SIGTERM alone
+        old = None
     try:
         return int(args.func(args) or 0)
     except SolveError as exc:
-        print(f"lvctl {args.command}: solver failed: {exc}", file=sys.stderr)
+        print(f"{name}: solver failed: {exc}", file=sys.stderr)
         return 3
     except LvctlError as exc:
-        print(f"lvctl {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{name}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"{name}: error: {_os_message(exc)}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"{name}: error: not enough memory for this input (reduce the counts or sizes "
+              "asked for)", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
+        print(f"{name}: interrupted; nothing partial was written", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"{name}: terminated; nothing partial was written", file=sys.stderr)
+        return 143
+    except Exception as exc:  # the last line: a bug, never a user's input
+        if getattr(args, "debug", False):
+            traceback.print_exc()
+        print(f"{name}: internal error (a bug in lvctl, please report it): "
+              f"{type(exc).__name__}: {exc}"[:2000]
+              + ("" if getattr(args, "debug", False) else "; rerun with --debug for the "
+                 "traceback"), file=sys.stderr)
+        return 70
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
 
 
 if __name__ == "__main__":  # pragma: no cover

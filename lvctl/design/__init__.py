@@ -29,7 +29,12 @@ _EXPORTS = {
     "search_filter": "search",
     "CodesignSpace": "codesign_space",
     "CodesignResult": "codesign_space",
+    "CodesignOptions": "options",
+    "FilterDesignOptions": "options",
     "CodesignProblem": "codesign",
+    "CodesignJob": "codesign_job",
+    "CodesignDesign": "codesign_job",
+    "codesign_vehicle": "codesign_job",
     "codesign": "codesign",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -8,9 +8,9 @@ inside the rigid band move with the rate gain. The schedule's design targets
 (closed-loop frequency ``omega_c(t)`` and damping ``zeta_c(t)`` of the rigid pair,
 piecewise linear between knots) are therefore searched together with the forward
 bending filter (a :class:`lvctl.filters.FilterTemplate`) and, optionally, the corner
-of the accelerometer low-pass, against the sign-off's own checks
-(:func:`lvctl.design.search.response_slack` and exact closed-loop
-stability) on every slice of every dispersion.
+of the accelerometer low-pass, against the sign-off's own rule
+(:class:`lvctl.signoff.Requirements` scored by :mod:`lvctl.signoff.rules`, with exact
+closed-loop stability) on every slice of every dispersion.
 
 For speed the exact ZOH plants are discretised once and their responses from
 ``beta_cmd`` to each measurement ``P_i(z)`` tabulated once; a candidate then costs
@@ -25,11 +25,19 @@ Jang et al. (Ares-I bending-filter optimisation over slices and dispersions).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import sys
+
 import numpy as np
 import scipy.optimize
 
+from lvctl.autopilot import design_gains, rigid_coefficients
+from lvctl.autopilot.design import InfeasibleDesignError
+from lvctl.core.options import resolve_options
+from lvctl.design.options import CodesignOptions
+from lvctl.design.templates import dispersed_plants
 from lvctl.errors import InputError
+from lvctl.filters import low_pass_1, low_pass_2
+from lvctl.stability.filtered import filter_response
 from lvctl.stability.freqresp import freqresp_batch
 from lvctl.signoff.loops import (
     MEASUREMENTS,
@@ -40,15 +48,16 @@ from lvctl.signoff.loops import (
     plant_modes,
 )
 from lvctl.design.codesign_space import CodesignResult, CodesignSpace
-from lvctl.design.search import response_slack, worst_root
+from lvctl.design.search import mode_windows, search_grid_hz
+from lvctl.signoff import rules
 
-__all__ = ["CodesignSpace", "CodesignResult", "CodesignProblem", "codesign"]
+__all__ = ["CodesignSpace", "CodesignResult", "CodesignOptions", "CodesignProblem", "codesign"]
 
 
 class _Tables:
     """Per-measurement responses of every slice x dispersion, computed once."""
 
-    def __init__(self, plants: dict, dt: float, f: np.ndarray, n_win: int = 61):
+    def __init__(self, plants: dict, dt: float, f: np.ndarray, req, n_win: int = 61):
         ad, bd, cd, dd, wins, names = [], [], [], [], [], None
         for lm in plants.values():
             A, B, C, D = discrete_plants(lm, dt)
@@ -57,8 +66,8 @@ class _Tables:
             bend = np.array([m.startswith("bending") for m in mn])
             for k in range(A.shape[0]):
                 ad.append(A[k]), bd.append(B[k]), cd.append(C[k]), dd.append(D[k])
-                wins.append(np.array([np.linspace(0.97, 1.03, n_win) * fm
-                                      for fm in mf[k][bend]]))
+                w, self.policies = mode_windows(mf[k], bend, req, n_win)
+                wins.append(w)
         sizes = {a.shape[0] for a in ad}
         if len(sizes) != 1:
             raise InputError(f"codesign: plants of different orders {sorted(sizes)}")
@@ -74,8 +83,6 @@ class _Tables:
 
 
 def _response(filt, freq, dt):
-    from lvctl.stability.filtered import filter_response
-
     freq = np.asarray(freq, dtype=float)
     if filt is None:
         return np.ones(freq.shape, dtype=complex)
@@ -85,34 +92,32 @@ def _response(filt, freq, dt):
 class CodesignProblem:
     """The co-design objective on a fixed set of slices and dispersions.
 
-    Parameters are those of :func:`codesign` (without the search settings).
+    Parameters are those of :func:`codesign` (the search settings of the options are
+    not used here).
     ``evaluate(u)`` scores a point ``u`` (schedule coordinates of ``space``, then
     the template's coordinates).
     """
 
     def __init__(self, vehicle, t_s, *, template, space: CodesignSpace,
-                 law: str = "drift-minimum", accelerometer_station_m: float | None = None,
-                 dispersions: Sequence | None = None, channel_filters: dict | None = None,
-                 sample_time_s: float = 0.025, requirements=None, n_freq: int = 1200):
-        from lvctl.autopilot import rigid_coefficients
-        from lvctl.signoff.requirements import Requirements
-        from lvctl.design.templates import DEFAULT_DISPERSIONS, dispersed_plants
-
+                 options: CodesignOptions | None = None, **changes):
+        opts = resolve_options(CodesignOptions, options, changes, where="codesign")
         if vehicle.nominal is None:
             raise InputError(f"codesign: vehicle {vehicle.name!r} has no nominal trajectory")
+        self.options = opts
         self.t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        self.req = Requirements() if requirements is None else requirements
-        self.dispersions = DEFAULT_DISPERSIONS if dispersions is None else tuple(dispersions)
-        self.dt = float(sample_time_s)
-        if law in ("drift-minimum", "load-relief") and accelerometer_station_m is None:
-            accelerometer_station_m = vehicle.sensors.accelerometer_m
-        self.law, self.station = law, accelerometer_station_m
+        self.req = opts.requirements
+        self.dispersions = opts.dispersions
+        self.dt = float(opts.sample_time_s)
+        station = opts.accelerometer_station_m
+        if opts.law in ("drift-minimum", "load-relief") and station is None:
+            station = vehicle.sensors.accelerometer_m
+        self.law, self.station = opts.law, station
         self.template, self.space = template, space
         self.coeffs = rigid_coefficients(vehicle, vehicle.nominal, self.t)
-        self.f = np.geomspace(2e-3, 0.999 * 0.5 / self.dt, int(n_freq))
+        self.f = search_grid_hz(self.dt, self.req, opts.n_freq)
         self.tab = _Tables(dispersed_plants(vehicle, self.t, dispersions=self.dispersions),
-                           self.dt, self.f)
-        self.fixed = dict(channel_filters or {})
+                           self.dt, self.f, self.req)
+        self.fixed = dict(opts.channel_filters or {})
         for m in self.fixed:
             if m not in MEASUREMENTS:
                 raise InputError(f"codesign: channel filter {m!r} is not one of "
@@ -125,8 +130,6 @@ class CodesignProblem:
 
     def gains(self, u) -> np.ndarray:
         """Gains ``(n_slices, 4)`` of the schedule coordinates in ``u``."""
-        from lvctl.autopilot import design_gains
-
         w, z, _ = self.space.decode(u[:self.space.n_schedule])
         g = design_gains(self.coeffs, omega_c=np.interp(self.t, self.knots, w),
                          zeta_c=np.interp(self.t, self.knots, z), law=self.law,
@@ -141,8 +144,6 @@ class CodesignProblem:
         return self._last[1]
 
     def _build_filters(self, u):
-        from lvctl.filters import low_pass_1, low_pass_2
-
         ns = self.space.n_schedule
         _, _, fc = self.space.decode(u[:ns])
         chan = dict(self.fixed)
@@ -181,13 +182,14 @@ class CodesignProblem:
         L = _response(filt, f, dt)[None] * np.einsum("sfi,fi,si->sf", tab.P[ix], H, g)
         Lw = (_response(filt, Wf, dt) * np.einsum("swi,swi,si->sw", tab.Pw[ix], Hw, g)
               ).reshape(W.shape)
-        s_resp = response_slack(L, Lw, self.req)
         dchan = {m: digital_filter(h, dt)[1:] for m, h in chan.items() if h is not None}
         A, B, C, D = close_law(tab.Ad[ix], tab.Bd[ix], tab.Cd[ix], tab.Dd[ix],
                                *controller(g, dchan, digital_filter(filt, dt)[1:]))
-        worst = worst_root(A - B @ C / (1.0 + D), dt)
-        s_stab = np.where(worst < 0, np.inf, -1.0 - 10.0 * worst)
-        return np.minimum(s_resp, s_stab), worst < 0
+        cl = rules.closed_loop(rules.roots_s(np.linalg.eigvals(A - B @ C / (1.0 + D)), dt),
+                               self.req)
+        s_resp = rules.grid_slack(L, Lw, f, self.req, drift_present=cl.drift_present,
+                                  policies=tab.policies)
+        return np.minimum(s_resp, rules.stability_slack(cl)), cl.stable
 
     def lag_deg(self, u) -> float:
         """Phase lag of the digital forward filter at 0.15 Hz (near the rigid crossover)."""
@@ -206,32 +208,9 @@ class CodesignProblem:
                               n_evaluations=int(n_evaluations))
 
 
-def codesign(
-    vehicle,
-    t_s,
-    *,
-    template,
-    space: CodesignSpace,
-    law: str = "drift-minimum",
-    accelerometer_station_m: float | None = None,
-    dispersions: Sequence | None = None,
-    channel_filters: dict | None = None,
-    sample_time_s: float = 0.025,
-    requirements=None,
-    margin_target: float = 0.2,
-    lag_weight: float = 0.02,
-    n_freq: int = 1200,
-    maxiter: int = 60,
-    popsize: int = 10,
-    seed: int = 0,
-    x0: Sequence[float] | None = None,
-    polish_evaluations: int = 0,
-    design_slices: int | None = None,
-    refine_rounds: int = 0,
-    add_per_round: int = 6,
-    progress: bool = False,
-) -> CodesignResult:
-    """Search the schedule targets and the forward filter against the sign-off checks.
+def codesign(vehicle, t_s, *, template, space: CodesignSpace,
+             options: CodesignOptions | None = None, **changes) -> CodesignResult:
+    """Search the schedule targets and the forward filter against the sign-off's rule.
 
     Parameters
     ----------
@@ -242,38 +221,10 @@ def codesign(
     template : lvctl.filters.FilterTemplate
         Forward bending filter (e.g. :func:`~lvctl.design.templates.saturn_template`).
     space : CodesignSpace
-    law : str
-        Control law of :func:`lvctl.autopilot.design_gains`.
-    accelerometer_station_m : float, optional
-        Default: the vehicle's accelerometer for the laws that use one.
-    dispersions : sequence of Dispersion, optional
-        Default :data:`~lvctl.design.templates.DEFAULT_DISPERSIONS`.
-    channel_filters : dict, optional
-        Fixed per-measurement filters (the accelerometer's is replaced when
-        ``space.accel_corner_bounds_hz`` is set).
-    sample_time_s : float
-    requirements : lvctl.signoff.Requirements, optional
-    margin_target, lag_weight : float
-        Objective ``-min(worst slack, target) + lag_weight * lag(0.15 Hz) / 90``.
-    n_freq : int
-        Log grid, 2e-3 Hz to 0.999 Nyquist.
-    maxiter, popsize, seed : int
-        Differential evolution.
-    x0 : sequence of float, optional
-        A starting point (schedule coordinates then template coordinates) placed in
-        the initial population with a cloud around it.
-    polish_evaluations : int
-        Then a Nelder-Mead search from the best point with this many evaluations
-        (0: none).
-    design_slices : int, optional
-        Search on this many of the slices ``t_s`` (evenly picked), every dispersion;
-        default all.
-    refine_rounds, add_per_round : int
-        Outer approximation: after the search, evaluate every slice, add up to
-        ``add_per_round`` loops worse than the design grid's worst, polish again;
-        repeat up to ``refine_rounds`` times. The result is scored on every slice.
-    progress : bool
-        Print the best objective after each generation.
+    options : CodesignOptions, optional
+        Law, dispersions, requirements, objective and search budget.
+    **changes
+        Fields of :class:`CodesignOptions` overriding ``options``.
 
     Returns
     -------
@@ -288,13 +239,13 @@ def codesign(
     ----------
     Mori (1999), section 5, Fig. 6; Jang et al. (Ares-I).
     """
-    from lvctl.autopilot.design import InfeasibleDesignError
-
-    prob = CodesignProblem(vehicle, t_s, template=template, space=space, law=law,
-                           accelerometer_station_m=accelerometer_station_m,
-                           dispersions=dispersions, channel_filters=channel_filters,
-                           sample_time_s=sample_time_s, requirements=requirements,
-                           n_freq=n_freq)
+    prob = CodesignProblem(vehicle, t_s, template=template, space=space, options=options,
+                           **changes)
+    o = prob.options
+    margin_target, lag_weight, seed = o.margin_target, o.lag_weight, o.seed
+    popsize, polish_evaluations, progress = o.popsize, o.polish_evaluations, o.progress
+    design_slices, refine_rounds, add_per_round, x0 = (o.design_slices, o.refine_rounds,
+                                                       o.add_per_round, o.x0)
     n_t = prob.t.size
     if design_slices is None or int(design_slices) >= n_t:
         active = np.arange(prob.n_loops)
@@ -332,9 +283,9 @@ def codesign(
         gen += 1
         if progress:
             print(f"  codesign generation {gen}: {n_eval} evaluations, best objective "
-                  f"{objective(xk):+.4f} on {active.size} loops", flush=True)
+                  f"{objective(xk):+.4f} on {active.size} loops", file=sys.stderr, flush=True)
 
-    res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(maxiter),
+    res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(o.maxiter),
                                                 popsize=int(popsize), seed=seed, tol=1e-8,
                                                 polish=False, init=init, callback=callback)
     x, fx = res.x, res.fun
@@ -347,7 +298,7 @@ def codesign(
                                                    "initial_simplex": _simplex(x, lo, hi)})
             if progress:
                 print(f"  codesign polish: objective {fx:+.4f} -> {min(loc.fun, fx):+.4f} on "
-                      f"{active.size} loops", flush=True)
+                      f"{active.size} loops", file=sys.stderr, flush=True)
             if loc.fun <= fx:
                 x, fx = loc.x, loc.fun
         if rnd == int(refine_rounds) or active.size == prob.n_loops:
@@ -364,7 +315,7 @@ def codesign(
         fx = objective(x)
         if progress:
             print(f"  codesign round {rnd + 1}: added {add.size} loops (worst {per.min():+.3f} "
-                  f"on the full grid), {active.size} active", flush=True)
+                  f"on the full grid), {active.size} active", file=sys.stderr, flush=True)
     return prob.result(x, n_evaluations=n_eval)
 
 

@@ -41,15 +41,20 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import control
 import numpy as np
 
+from lvctl.core.toml import read_toml
 from lvctl.errors import InputError
 from lvctl.filters import prototypes as _p
+from lvctl.design.schedule_targets import ScheduleTargets
+from lvctl.io import atomic_write
+from lvctl.models.blend import with_rate_blend
+from lvctl.signoff.vehicle_loops import FilterSet
+from lvctl.vehicle import RateBlend
 
 __all__ = ["FilterSection", "FilterFile", "ScheduleTargets", "SECTION_KINDS", "read_filter",
            "write_filter"]
@@ -122,109 +127,6 @@ def _cascade(sections, where):
     return _p.cascade(*tfs) if len(tfs) > 1 else tfs[0]
 
 
-_LAWS = ("attitude", "drift-minimum", "load-relief")
-
-
-@dataclass(frozen=True)
-class ScheduleTargets:
-    """Gain-schedule targets a filter was designed with (the ``[schedule]`` table).
-
-    Attributes
-    ----------
-    law : {"attitude", "drift-minimum", "load-relief"}
-    t_s, omega_c_rad_s, zeta_c : tuple of float
-        Target table, linear between the times and constant outside.
-    guidance_omega_rad_s : float or None
-        Bandwidth of the drift guidance designed with this schedule (the outer loop
-        must stay well inside the attitude loop); ``None``: the sign-off default.
-    where : str
-        Source, for messages.
-    """
-
-    law: str
-    t_s: tuple
-    omega_c_rad_s: tuple
-    zeta_c: tuple
-    guidance_omega_rad_s: float | None = None
-    where: str = "schedule"
-
-    def __post_init__(self):
-        if self.law not in _LAWS:
-            raise InputError(f"{self.where}.law = {self.law!r}: not one of {list(_LAWS)}")
-        n = len(self.t_s)
-        for k in ("t_s", "omega_c_rad_s", "zeta_c"):
-            v = getattr(self, k)
-            if (not isinstance(v, (list, tuple)) or len(v) != n or n == 0 or not all(
-                    isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-                    for x in v)):
-                raise InputError(f"{self.where}.{k} = {v!r}: need {max(n, 1)} finite numbers "
-                                 "(as many as t_s)")
-        t = np.asarray(self.t_s, dtype=float)
-        if np.any(np.diff(t) <= 0):
-            raise InputError(f"{self.where}.t_s = {list(self.t_s)!r} must increase")
-        if min(self.omega_c_rad_s) <= 0:
-            raise InputError(f"{self.where}.omega_c_rad_s = {list(self.omega_c_rad_s)!r} must be "
-                             "> 0")
-        if not all(0 < z < 1 for z in self.zeta_c):
-            raise InputError(f"{self.where}.zeta_c = {list(self.zeta_c)!r} must lie in (0, 1)")
-        g = self.guidance_omega_rad_s
-        if g is not None and (isinstance(g, bool) or not isinstance(g, (int, float))
-                              or not math.isfinite(g) or g <= 0):
-            raise InputError(f"{self.where}.guidance_omega_rad_s = {g!r} must be a finite "
-                             "number > 0")
-
-    def omega_rule(self):
-        """``omega_c(t)`` for :func:`lvctl.autopilot.design_schedule`."""
-        from lvctl.autopilot import target_table
-
-        return target_table(self.t_s, self.omega_c_rad_s, name=f"{self.where}.omega_c_rad_s")
-
-    def zeta_rule(self):
-        """``zeta_c(t)`` for :func:`lvctl.autopilot.design_schedule`."""
-        from lvctl.autopilot import target_table
-
-        return target_table(self.t_s, self.zeta_c, name=f"{self.where}.zeta_c")
-
-    def design(self, vehicle, t_s, *, trajectory=None,
-               accelerometer_station_m: float | None = None):
-        """The gain schedule these targets give on ``vehicle`` at slices ``t_s``.
-
-        The slice designs are kept unfitted: the targets were searched for them
-        (a smoothing fit would move the achieved ``omega_c``).
-
-        Parameters
-        ----------
-        vehicle : lvctl.Vehicle
-        t_s : array_like
-            Slice times.
-        trajectory : optional
-            As for :func:`lvctl.autopilot.rigid_coefficients` (default: nominal).
-        accelerometer_station_m : float, optional
-            Default: the vehicle's (unused by the attitude law).
-
-        Returns
-        -------
-        lvctl.autopilot.GainSchedule
-        """
-        from lvctl.autopilot import design_schedule, rigid_coefficients
-
-        station = None if self.law == "attitude" else (
-            vehicle.sensors.accelerometer_m if accelerometer_station_m is None
-            else accelerometer_station_m)
-        return design_schedule(rigid_coefficients(vehicle, trajectory, t_s),
-                               omega_c=self.omega_rule(), zeta_c=self.zeta_rule(),
-                               law=self.law, accelerometer_station_m=station, fit=None)
-
-    def to_dict(self) -> dict:
-        """The TOML table."""
-        d = {"law": self.law, "t_s": [float(x) for x in self.t_s],
-             "omega_c_rad_s": [float(x) for x in self.omega_c_rad_s],
-             "zeta_c": [float(x) for x in self.zeta_c]}
-        if self.guidance_omega_rad_s is not None:
-            d["guidance_omega_rad_s"] = float(self.guidance_omega_rad_s)
-        return d
-
-
 @dataclass(frozen=True)
 class FilterFile:
     """A forward filter and channel filters, as read from / written to TOML.
@@ -260,9 +162,10 @@ class FilterFile:
         """``vehicle`` with this design's sensor blend (unchanged when it has none)."""
         if self.rate_blend is None:
             return vehicle
-        from lvctl.models.blend import with_rate_blend
-
-        return with_rate_blend(vehicle, self.rate_blend)
+        try:
+            return with_rate_blend(vehicle, self.rate_blend)
+        except InputError as exc:
+            raise InputError(f"{self.path or '<filter>'}: {exc}") from None
 
     def forward_filter(self) -> control.TransferFunction | None:
         """Continuous forward filter (None when it has no section)."""
@@ -275,8 +178,6 @@ class FilterFile:
 
     def filter_set(self):
         """The filters as a :class:`lvctl.signoff.vehicle_loops.FilterSet` (continuous)."""
-        from lvctl.signoff.vehicle_loops import FilterSet
-
         ch = self.channel_filters()
         unknown = sorted(set(ch) - {"theta_gyro", "q_gyro", "a_acc", "alpha"})
         if unknown:
@@ -286,10 +187,50 @@ class FilterFile:
                          rate=ch.get("q_gyro"), accel=ch.get("a_acc"), alpha=ch.get("alpha"))
 
     def validate(self) -> FilterFile:
-        """Build every section (raises :class:`InputError` naming the field)."""
+        """Build every section (raises :class:`InputError` naming the field).
+
+        With a ``sample_time_s`` also checks every section against its Nyquist
+        frequency (:meth:`check_sampling`).
+        """
         self.forward_filter()
         self.channel_filters()
+        if self.sample_time_s:
+            self.check_sampling(self.sample_time_s)
         return self
+
+    def check_sampling(self, sample_time_s: float, *, fraction: float = 0.9) -> None:
+        """Every pole and zero of every section below ``fraction`` of Nyquist.
+
+        A section whose corner is at or above the Nyquist frequency ``1 / (2 T)`` of
+        the rate it runs at cannot be implemented at that rate (the bilinear map folds
+        it back below Nyquist): such a design is refused, not signed off.
+
+        Parameters
+        ----------
+        sample_time_s : float
+            Rate the filters run at.
+        fraction : float
+            Largest accepted pole / zero frequency as a fraction of Nyquist.
+
+        Raises
+        ------
+        InputError
+            Naming the file, the section, its kind, the frequency and the rate.
+        """
+        nyq = 0.5 / float(sample_time_s)
+        where = self.path or "<filter>"
+        groups = [("forward", self.forward)] + [(f"channels.{m}", v)
+                                               for m, v in self.channels.items()]
+        for name, secs in groups:
+            for i, sec in enumerate(secs):
+                tf = sec.build(f"{where}: {name}[{i}]")
+                roots = np.concatenate([np.atleast_1d(tf.poles()), np.atleast_1d(tf.zeros())])
+                f = np.abs(roots[np.isfinite(roots)]) / (2 * np.pi)
+                if f.size and f.max() >= fraction * nyq:
+                    raise InputError(
+                        f"{where}: {name}[{i}] ({sec.kind} {sec.params}): a pole or zero at "
+                        f"{f.max():.4g} Hz is not below {100 * fraction:g} % of the Nyquist "
+                        f"frequency {nyq:g} Hz of sample_time_s = {sample_time_s:g} s")
 
 
 def _num(d, key, where, *, positive=True):
@@ -331,12 +272,9 @@ def read_filter(path: str | os.PathLike) -> FilterFile:
         section fields; the message names the file, the field and the value.
     """
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text())
-    except OSError as exc:
-        raise InputError(f"{p}: cannot read filter file ({exc.strerror})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"{p}: not valid TOML ({exc})") from None
+    data, problems = read_toml(p, what="filter file")
+    if problems:
+        raise InputError("\n".join(f"{p}: {x}" for x in problems))
     if data.get("format") != "lvctl-filter":
         raise InputError(f"{p}: format = {data.get('format')!r}, expected 'lvctl-filter'")
     if data.get("version") != 1:
@@ -384,7 +322,6 @@ def _rate_blend(d, where):
     """``[rate_blend]`` of a filter file as a RateBlend (None when absent)."""
     if d is None:
         return None
-    from lvctl.vehicle import RateBlend
 
     if not isinstance(d, dict):
         raise InputError(f"{where} must be a table, got {d!r}")
@@ -422,8 +359,6 @@ def write_filter(path: str | os.PathLike, ff: FilterFile) -> Path:
     pathlib.Path
     """
     import tomli_w
-
-    from lvctl.io import atomic_write
 
     ff.validate()
     doc = {"format": "lvctl-filter", "version": 1, "name": ff.name}

@@ -35,9 +35,9 @@ import scipy.optimize
 from lvctl.errors import InputError
 from lvctl.filters.digital import bilinear, realise
 from lvctl.stability.filtered import closed_loop_stable, filter_response
-from lvctl.filters.prototypes import cascade, lead_lag, low_pass_1, low_pass_2, notch
 from lvctl.signoff.requirements import LoopMargins, MarginEvaluator, ModeWindow, Requirements
 from lvctl.stability.freqresp import freqresp_systems
+from lvctl.filters.prototypes import cascade, lead_lag, low_pass_1, low_pass_2, notch
 
 __all__ = [
     "FrozenLoop",
@@ -135,7 +135,6 @@ class FilterTemplate:
             ``build`` and ``sections`` describe the same filter by construction.
         """
         def build(**p) -> control.TransferFunction:
-            from lvctl.filters.prototypes import cascade
 
             return cascade(*(sec.build() for sec in sections(p)), name="bending_filter")
 

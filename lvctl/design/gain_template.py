@@ -15,6 +15,9 @@ Jang et al. (Ares-I bending filters over slices and dispersions).
 """
 
 from __future__ import annotations
+from lvctl.design.filter_file import FilterSection
+from lvctl.design.filter_search import FilterParam, FilterTemplate
+from lvctl.design.templates import lead_lag_sections
 
 __all__ = ["gain_template", "gain_sections"]
 
@@ -32,8 +35,6 @@ def gain_template():
     ----------
     Mori (1999), section 5.
     """
-    from lvctl.design.filter_search import FilterParam, FilterTemplate
-
     params = (
         FilterParam("lp_hz", 1.2, 9.0), FilterParam("lp_damping", 0.2, 1.0),
         FilterParam("notch1_hz", 2.0, 9.0),
@@ -60,9 +61,6 @@ def gain_sections(params: dict) -> tuple:
     tuple of lvctl.design.filter_file.FilterSection
         Same cascade as the template's ``build``.
     """
-    from lvctl.design.filter_file import FilterSection
-    from lvctl.design.templates import lead_lag_sections
-
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("low_pass_2", {"freq_hz": p["lp_hz"], "damping": p["lp_damping"]})]
     for k in ("notch1", "notch2"):

@@ -29,6 +29,8 @@ import control
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.design.filter_search import FrozenLoop
+from lvctl.signoff.requirements import ModeWindow
 
 __all__ = [
     "SyntheticVehicle",
@@ -303,9 +305,6 @@ def synthetic_design_loops(
     ----------
     Mori (1999), section 5 (25 ms control period); Jang et al. (dispersions).
     """
-    from lvctl.design.filter_search import FrozenLoop
-    from lvctl.signoff.requirements import ModeWindow
-
     out = []
     for t, d, v in synthetic_family(n_slices, dispersions=dispersions, base=base,
                                     bending_growth=bending_growth):

@@ -25,8 +25,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.core.options import resolve_options
+from lvctl.design.options import FilterDesignOptions
 from lvctl.signoff.dispersions import DEFAULT_DISPERSIONS, Dispersion, with_blend_errors
 from lvctl.signoff.loops import SampledLoops, sampled_loops
+from lvctl.design.filter_file import FilterSection
+from lvctl.design.filter_search import FilterParam, FilterTemplate, FrozenLoop, optimise_filter
+from lvctl.models import linear_models, slice_data
+from lvctl.signoff.requirements import ModeWindow
 
 __all__ = ["Dispersion", "DEFAULT_DISPERSIONS", "with_blend_errors", "design_cases",
            "dispersed_plants", "design_windows", "design_loops", "saturn_template",
@@ -77,8 +83,6 @@ def dispersed_plants(vehicle, t_s, *, dispersions: Sequence[Dispersion] = DEFAUL
     -------
     dict of str to lvctl.models.LinearModels
     """
-    from lvctl.models import linear_models, slice_data
-
     sd = slice_data(vehicle, np.atleast_1d(np.asarray(t_s, dtype=float)), n_modes=n_modes,
                     trajectory=trajectory, loads=False)
     return {d.name: linear_models(d.apply(sd)) for d in dispersions}
@@ -90,8 +94,6 @@ def design_windows(loops: SampledLoops, k: int, *, width: float = 0.12, slosh: b
     A lightly damped mode keeps ``|L| > 1`` within about ``zeta 10^(peak_db/20)`` of its
     frequency, so a phase-stabilised mode of +20 dB at 1 % damping needs +/- 10 %.
     """
-    from lvctl.signoff.requirements import ModeWindow
-
     nyq = 0.5 / loops.dt
     out = []
     for name, f in zip(loops.mode_names, loops.mode_freq_hz[k], strict=True):
@@ -125,8 +127,6 @@ def design_loops(plants: dict, gains, *, sample_time_s: float = 0.025, delay_s: 
     -------
     list of FrozenLoop
     """
-    from lvctl.design.filter_search import FrozenLoop
-
     out = []
     names = None
     for label, lm in plants.items():
@@ -163,8 +163,6 @@ def saturn_template(*, second_lead: bool = False):
     -------
     lvctl.filters.FilterTemplate
     """
-    from lvctl.design.filter_search import FilterParam, FilterTemplate
-
     params = [
         FilterParam("low_pass_hz", 0.5, 1.5), FilterParam("damping", 0.1, 0.8),
         FilterParam("low_pass2_hz", 2.0, 9.0), FilterParam("damping2", 0.2, 1.0),
@@ -201,8 +199,6 @@ def allpass_template():
     ----------
     Mori (1999), section 5 (phase stabilisation of the first bending mode).
     """
-    from lvctl.design.filter_search import FilterParam, FilterTemplate
-
     params = (
         FilterParam("ap_hz", 0.5, 2.5), FilterParam("ap_damping", 0.15, 1.2),
         FilterParam("low_pass2_hz", 1.5, 9.0), FilterParam("damping2", 0.2, 1.0),
@@ -226,8 +222,6 @@ def allpass_sections(params: dict) -> tuple:
     -------
     tuple of lvctl.design.filter_file.FilterSection
     """
-    from lvctl.design.filter_file import FilterSection
-
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("biquad", {"zero_hz": p["ap_hz"], "zero_damping": -p["ap_damping"],
                                     "pole_hz": p["ap_hz"], "pole_damping": p["ap_damping"]}),
@@ -237,24 +231,14 @@ def allpass_sections(params: dict) -> tuple:
     return tuple(out) + lead_lag_sections(p)
 
 
-def design_bending_filter(
-    vehicle,
-    gains,
-    t_s,
-    *,
-    template=None,
-    channel_filters: dict | None = None,
-    dispersions: Sequence[Dispersion] = DEFAULT_DISPERSIONS,
-    sample_time_s: float = 0.025,
-    delay_s: float = 0.0,
-    n_modes: int | None = None,
-    rigid_band_hz: float = 0.3,
-    requirements=None,
-    maxiter: int = 40,
-    popsize: int = 10,
-    seed: int = 0,
-):
+def design_bending_filter(vehicle, gains, t_s, *, template=None,
+                          channel_filters: dict | None = None,
+                          options: FilterDesignOptions | None = None, **changes):
     """Optimise the forward bending filter of ``vehicle`` over slices x dispersions.
+
+    Scores candidates by the Ares-I mode windows (:func:`optimise_filter`); the
+    sign-off's own rule is :func:`lvctl.design.search_filter` (``lvctl filter-design
+    --method signoff``, the default there).
 
     Parameters
     ----------
@@ -266,13 +250,10 @@ def design_bending_filter(
         Default :func:`saturn_template`.
     channel_filters : dict, optional
         Fixed per-measurement filters (e.g. the accelerometer low-pass).
-    dispersions : sequence of Dispersion
-    sample_time_s, delay_s : float
-    n_modes : int, optional
-    rigid_band_hz : float
-    requirements : lvctl.signoff.Requirements, optional
-    maxiter, popsize, seed : int
-        Differential-evolution settings.
+    options : FilterDesignOptions, optional
+        Dispersions, sample time, delay, modes, rigid band, requirements, search budget.
+    **changes
+        Fields of :class:`FilterDesignOptions` overriding ``options``.
 
     Returns
     -------
@@ -282,14 +263,13 @@ def design_bending_filter(
     ----------
     Jang et al. (Ares-I); Mori (1999), section 5, eq. 26.
     """
-    from lvctl.design.filter_search import optimise_filter
-
-    plants = dispersed_plants(vehicle, t_s, dispersions=dispersions, n_modes=n_modes)
-    loops = design_loops(plants, gains, sample_time_s=sample_time_s, delay_s=delay_s,
-                         channel_filters=channel_filters, rigid_band_hz=rigid_band_hz)
+    o = resolve_options(FilterDesignOptions, options, changes, where="design_bending_filter")
+    plants = dispersed_plants(vehicle, t_s, dispersions=o.dispersions, n_modes=o.n_modes)
+    loops = design_loops(plants, gains, sample_time_s=o.sample_time_s, delay_s=o.delay_s,
+                         channel_filters=channel_filters, rigid_band_hz=o.rigid_band_hz)
     return optimise_filter(loops, saturn_template() if template is None else template,
-                           requirements=requirements, maxiter=maxiter, popsize=popsize,
-                           seed=seed)
+                           requirements=o.requirements, maxiter=o.maxiter,
+                           popsize=o.popsize, seed=o.seed)
 
 
 def saturn_sections(params: dict) -> tuple:
@@ -305,8 +285,6 @@ def saturn_sections(params: dict) -> tuple:
     tuple of lvctl.design.filter_file.FilterSection
         Same cascade as the template's ``build``.
     """
-    from lvctl.design.filter_file import FilterSection
-
     p = {k: float(v) for k, v in params.items()}
     out = [FilterSection("low_pass_2", {"freq_hz": p["low_pass_hz"], "damping": p["damping"]}),
            FilterSection("low_pass_2", {"freq_hz": p["low_pass2_hz"], "damping": p["damping2"]}),
@@ -330,8 +308,6 @@ def lead_lag_sections(p: dict, keys=("lead", "lead2")) -> tuple:
     -------
     tuple of lvctl.design.filter_file.FilterSection
     """
-    from lvctl.design.filter_file import FilterSection
-
     return tuple(FilterSection("lead_lag", {"max_phase_deg": p[f"{k}_deg"],
                                             "at_hz": p[f"{k}_hz"]})
                  for k in keys if f"{k}_deg" in p and abs(p[f"{k}_deg"]) > 1e-3)

@@ -5,10 +5,12 @@ from lvctl._lazy import lazy_exports
 _EXPORTS = {
     "atomic_write": "atomic",
     "atomic_write_dir": "atomic",
+    "atomic_outputs": "atomic",
+    "OutputSet": "atomic",
     "Table": "table",
     "read_table": "table",
     "write_table": "table",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = ["atomic_write", "atomic_write_dir", "Table", "read_table", "write_table"]
+__all__ = list(_EXPORTS)

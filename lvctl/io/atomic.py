@@ -9,7 +9,9 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_write", "atomic_write_dir"]
+from lvctl.errors import InputError
+
+__all__ = ["atomic_write", "atomic_write_dir", "atomic_outputs", "OutputSet"]
 
 
 def _umask() -> int:
@@ -37,6 +39,8 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
         Write to it; if the block raises, the destination is left untouched.
     """
     dest = Path(path)
+    if dest.is_dir():
+        raise InputError(f"{dest}: is a folder; a file name was expected")
     dest.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
@@ -88,3 +92,69 @@ def atomic_write_dir(path: str | os.PathLike) -> Iterator[Path]:
                 os.replace(src, target)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+class OutputSet:
+    """Output files of one command, staged under temporary names (see :func:`atomic_outputs`)."""
+
+    def __init__(self):
+        self._staged: list[tuple[Path, Path]] = []
+
+    def path(self, dest: str | os.PathLike) -> Path:
+        """A temporary path beside ``dest`` to write to; it becomes ``dest`` on commit.
+
+        Raises
+        ------
+        lvctl.errors.InputError
+            ``dest`` is an existing folder (a file was asked for), or is asked twice.
+        """
+        d = Path(dest)
+        if d.is_dir():
+            raise InputError(f"{d}: is a folder; a file name was expected")
+        if any(d.resolve() == s.resolve() for _, s in self._staged):
+            raise InputError(f"{d}: asked for twice in one command")
+        d.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{d.name}.", suffix=".part" + d.suffix,
+                                   dir=d.parent)
+        os.close(fd)
+        os.chmod(tmp, 0o666 & ~_umask())
+        self._staged.append((Path(tmp), d))
+        return Path(tmp)
+
+    def commit(self) -> None:
+        """Rename every staged file into place (after every one was written)."""
+        for tmp, dest in self._staged:
+            os.replace(tmp, dest)
+
+    def cleanup(self) -> None:
+        """Remove what is left of the temporary files."""
+        for tmp, _ in self._staged:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+
+
+@contextlib.contextmanager
+def atomic_outputs() -> Iterator[OutputSet]:
+    """Write all outputs of a command, then rename them into place together.
+
+    Each ``out.path(dest)`` is a temporary file beside ``dest``; when the block
+    succeeds every one is renamed over its destination; when it fails at any point
+    (an error, Ctrl-C, SIGTERM, a full disk, a plot) no destination is touched and
+    the temporary files are removed.
+
+    Yields
+    ------
+    OutputSet
+
+    Examples
+    --------
+    >>> with atomic_outputs() as out:                       # doctest: +SKIP
+    ...     write_filter(out.path("f.toml"), ff)
+    ...     schedule.to_csv(out.path("gains.csv"))
+    """
+    staged = OutputSet()
+    try:
+        yield staged
+        staged.commit()
+    finally:
+        staged.cleanup()

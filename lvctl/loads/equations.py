@@ -31,6 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.models.flight import flight_conditions
+from lvctl.models.slices import beam_running_mass, structural_modes_at
 
 __all__ = [
     "BendingPartials",
@@ -122,8 +124,6 @@ def bending_partials(vehicle, t_s, x_m, *, trajectory=None, n_modes: int | None 
     ----------
     Ryan & Scoggins (1966), eq. 3-6; Mori (1999), eq. 8.
     """
-    from lvctl.models.flight import flight_conditions
-    from lvctl.models.slices import structural_modes_at
     from lvctl.modes import inertia_moment_partials
 
     if vehicle.structure is None or vehicle.structure.beam is None:
@@ -220,8 +220,6 @@ def mass_above(vehicle, t_s: float, x_m) -> np.ndarray:
     ndarray
         ``integral_{x_s}^{L} m dx`` [kg] (exact for the piecewise-linear running mass).
     """
-    from lvctl.models.slices import beam_running_mass
-
     if vehicle.structure is None or vehicle.structure.beam is None:
         raise InputError(f"vehicle {vehicle.name!r}: mass_above needs [structure.beam]")
     xs = _stations(vehicle, x_m)

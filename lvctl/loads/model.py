@@ -24,6 +24,8 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.loads.equations import axial_force, mass_above
+from lvctl.models.flight import flight_conditions
+from lvctl.vehicle.equipment import LoadStation
 
 __all__ = ["LoadModel", "load_model", "station_name", "with_stations"]
 
@@ -205,8 +207,6 @@ def with_stations(vehicle, x_m):
     x_m : array_like
         Stations to add, from the gimbal plane (on the body).
     """
-    from lvctl.vehicle.equipment import LoadStation
-
     have = {ls.name for ls in vehicle.load_stations}
     extra = tuple(LoadStation(name=station_name(float(x)), station_m=float(x))
                   for x in np.atleast_1d(x_m) if station_name(float(x)) not in have)
@@ -320,7 +320,6 @@ def load_model(
     LoadModel
     """
     from lvctl.models import linearize
-    from lvctl.models.flight import flight_conditions
     from lvctl.signoff.vehicle_loops import closed_loops
 
     t = _grid(t_span, dt_s)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.trajectory.segments import vehicle_segments
 
 __all__ = ["VerticalRise", "vertical_rise", "sleeper_autopilot", "time_at_altitude"]
 
@@ -58,7 +59,6 @@ def vertical_rise(vehicle, *, t_end_s: float | None = None, dt_s: float = 0.5,
     VerticalRise
     """
     from lvctl.models.ascent import ascent_model
-    from lvctl.trajectory.segments import vehicle_segments
     from lvctl.trajectory.simulate import AttitudePiece, fly
 
     segs = vehicle_segments(vehicle)

@@ -20,6 +20,7 @@ import functools
 import casadi as ca
 import numpy as np
 
+from lvctl.env import atmosphere as _atm
 from lvctl.env.atmosphere import atmosphere_function, us76
 from lvctl.core.tables import hermite_eval
 
@@ -61,8 +62,6 @@ def atmosphere_bspline() -> ca.Function:
     ----------
     U.S. Standard Atmosphere, 1976, NOAA-S/T 76-1562.
     """
-    from lvctl.env import atmosphere as _atm
-
     z = _atm._smooth_grid()
     z = np.concatenate([z[z < 129_000.0], np.linspace(130_000.0, 1_000_000.0, 88)])
     st = us76(z, extrapolate=True)

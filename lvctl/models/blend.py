@@ -24,6 +24,8 @@ import dataclasses
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.models.slices import structural_modes_at
+from lvctl.vehicle import RateBlend
 
 __all__ = ["null_mode_blend", "with_rate_blend"]
 
@@ -57,9 +59,6 @@ def null_mode_blend(vehicle, station_m: float, t_s, *, mode: int = 1):
     ----------
     Mori (1999), eq. 7.
     """
-    from lvctl.models.slices import structural_modes_at
-    from lvctl.vehicle import RateBlend
-
     x1, x2 = float(vehicle.sensors.rate_gyro_m), float(station_m)
     L = vehicle.geometry.length_m
     if not (np.isfinite(x2) and 0.0 <= x2 <= L) or abs(x2 - x1) < 1e-6:

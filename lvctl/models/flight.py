@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.io import read_table
 
 __all__ = ["FlightConditions", "flight_conditions", "TrajectoryTable", "read_trajectory"]
 
@@ -124,8 +125,6 @@ def read_trajectory(path) -> TrajectoryTable:
     InputError
         Missing columns, non-numeric cells, non-increasing time (file, column and line).
     """
-    from lvctl.io import read_table
-
     tab = read_table(path, required=("time_s", "altitude_m", "speed_m_s"), min_rows=2)
     t = tab["time_s"]
     if np.any(np.diff(t) < 0):

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lvctl.errors import InputError
+from lvctl.errors import InputError, VehicleError
 from lvctl.models.flight import FlightConditions, flight_conditions
 
 __all__ = ["SliceData", "slice_data", "structural_modes_at"]
@@ -230,8 +230,6 @@ def beam_running_mass(vehicle, t_s: float) -> np.ndarray:
         When ``t_s`` is outside the beam's snapshots, or the correction would make
         the running mass negative (the two descriptions disagree too much).
     """
-    from lvctl.errors import VehicleError
-
     b = vehicle.structure.beam
     tm = np.array([bm.t_s for bm in b.mass])
     if not (tm[0] - 1e-9 <= t_s <= tm[-1] + 1e-9):
@@ -296,9 +294,6 @@ def slice_data(
     running mass (so that loads and equations of motion agree exactly: the bending
     moment vanishes at both ends); otherwise from the vehicle's mass table.
     """
-    from lvctl.env.atmosphere import us76  # noqa: F401  (flight_conditions uses it)
-    from lvctl.modes import inertia_moment_partials, modal_load_integrals  # noqa: F401
-
     fc = flight_conditions(vehicle, trajectory, t_s)
     t = fc.t_s
     n = t.size
@@ -310,6 +305,8 @@ def slice_data(
     use_loads = loads and bool(vehicle.load_stations) and n_modes != 0
     if use_loads and (vehicle.structure is None or vehicle.structure.beam is None):
         use_loads = False
+    if use_loads:  # scipy.linalg (lvctl.modes) only when load partials are asked for
+        from lvctl.modes import inertia_moment_partials
     load_x = np.array([ls.station_m for ls in vehicle.load_stations]) if use_loads else np.zeros(0)
     load_names = tuple(ls.name for ls in vehicle.load_stations) if use_loads else ()
     out: dict[str, list] = {k: [] for k in (

@@ -119,7 +119,7 @@ def axial_modes(
 
     References
     ----------
-    Mori (1999), eq. 9-12 (longitudinal beam equation, orthogonality, rigid mode
+    Mori (1999), eq. 10-11 (longitudinal beam equation, orthogonality, rigid mode
     ``U_0 = 1``).
     """
     if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:

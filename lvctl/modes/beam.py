@@ -225,7 +225,7 @@ def beam_modes(
 
     References
     ----------
-    Mori (1999), eq. 2-4 (lateral beam equation, orthogonality, rigid modes
+    Mori (1999), eq. 2-3 (lateral beam equation, orthogonality, rigid modes
     ``Z_0 = 1``, ``Z_1 = x - x_cg``); Baron (1961), appendix C (normalisation to unit
     deflection at the aft end); Przemieniecki, *Theory of Matrix Structural Analysis*
     (1968), ch. 5 and 11 (Hermite beam element, consistent mass matrix).

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
+from lvctl.errors import InputError
 from lvctl.io.atomic import atomic_write
 
 __all__ = ["save_figure", "new_figure"]
@@ -34,8 +35,12 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = 120) -> Path
         Resolution of raster formats.
     """
     p = Path(path)
+    fmt = p.suffix.lstrip(".").lower() or "png"
+    supported = fig.canvas.get_supported_filetypes()
+    if fmt not in supported:
+        raise InputError(f"{p}: figure format {fmt!r} is not one of {sorted(supported)}")
     buf = io.BytesIO()
-    fig.savefig(buf, format=p.suffix.lstrip(".") or "png", dpi=dpi)
+    fig.savefig(buf, format=fmt, dpi=dpi)
     with atomic_write(p, mode="wb") as fh:
         fh.write(buf.getvalue())
     return p

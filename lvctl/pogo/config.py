@@ -34,11 +34,11 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from typing import Any
 
 import numpy as np
 
+from lvctl.core.toml import read_toml
 from lvctl.errors import InputError
 from lvctl.pogo.model import (
     Accumulator,
@@ -366,6 +366,10 @@ def _vehicle_modes(
     if t is None:
         return None
     n = t.get("n_modes", 1)
+    if isinstance(n, int) and n > 50:
+        ck.add("vehicle_modes.n_modes", "more than 50 axial modes (a feed analysis uses the "
+               "first few)", n)
+        n = 1
     for ln_name in t.get("lines", ()):
         if ln_name not in declared:
             ck.add("vehicle_modes.lines", f"no such line {ln_name!r}", list(t["lines"]))
@@ -426,13 +430,7 @@ def load_feed(path: str | os.PathLike) -> FeedSystem:
         On a missing file, TOML syntax error (with its line) or any invalid field.
     """
     p = os.fspath(path)
-    try:
-        with open(p, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise FeedError(["file not found"], p) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise FeedError([f"TOML syntax error: {exc}"], p) from None
-    except OSError as exc:
-        raise FeedError([f"cannot read: {exc.strerror}"], p) from None
+    data, problems = read_toml(p, what="feed file")
+    if problems:
+        raise FeedError(["file not found" if x == "no such file" else x for x in problems], p)
     return parse_feed(data, path=p)

@@ -39,6 +39,7 @@ import numpy as np
 
 from lvctl.data import bundled_folder
 from lvctl.errors import InputError, VehicleError
+from lvctl.models.slices import beam_running_mass
 from lvctl.pogo.config import FeedError
 from lvctl.pogo.model import AxialMode, FeedLine, FeedSystem, VehicleModeSpec
 
@@ -160,7 +161,6 @@ def vehicle_pogo_modes(
     ----------
     Mori (1999), eq. 9-12 and 28-34.
     """
-    from lvctl.models.slices import beam_running_mass
     from lvctl.modes import axial_modes
 
     beam = _beam(vehicle)

@@ -31,6 +31,8 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.stability.sampled import zoh_discretise
+from lvctl.autopilot import GainSchedule, Gains
+from lvctl.filters import bilinear, realise
 
 __all__ = ["MEASUREMENTS", "SampledLoops", "gain_matrix", "plant_modes", "digital_filter",
            "measurement_indices", "discrete_plants", "close_law", "controller",
@@ -113,8 +115,6 @@ def gain_matrix(gains, t_s: np.ndarray) -> np.ndarray:
     -------
     ndarray, shape (n, 4)
     """
-    from lvctl.autopilot import GainSchedule, Gains
-
     t = np.atleast_1d(np.asarray(t_s, dtype=float))
     g = gains.at(t) if isinstance(gains, GainSchedule) else gains
     if isinstance(g, Gains):
@@ -188,7 +188,6 @@ def digital_filter(filt, sample_time_s: float, *, prewarp_hz: float | None = Non
     """
     if filt is None:
         return None, np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
-    from lvctl.filters import bilinear, realise
 
     if not isinstance(filt, (control.TransferFunction, control.StateSpace)) or not filt.issiso():
         raise InputError(f"bending filter must be a SISO control.TransferFunction, got {filt!r}")

@@ -72,30 +72,73 @@ class ModeWindow:
 
 @dataclass(frozen=True)
 class Requirements:
-    """Margin requirements (defaults of issue 7).
+    """What "requirement met" means: one model for the filter search, co-design and sign-off.
+
+    :mod:`lvctl.signoff.rules` turns these limits into normalised slacks (>= 0 when
+    met); :func:`lvctl.design.search_filter`, :func:`lvctl.design.codesign` and
+    :func:`lvctl.signoff.check_slice` all score through it.
 
     Attributes
     ----------
     gain_margin_db : float
-        Rigid-body ``|GM|`` at every phase crossover, dB.
+        ``|GM|`` at every phase crossover, dB.
     phase_margin_deg : float
-        Rigid-body phase margin at every gain crossover, deg.
+        ``|PM|`` at every gain crossover, deg.
     mode_gain_db : float
         Gain stabilisation: peak loop gain at most this, dB.
     phase_window_deg : tuple of float
         Phase stabilisation: loop phase at the peak inside this window, deg.
+    bending_policy : {"either", "gain", "phase"}
+        Accepted stabilisation of each bending mode.
+    check_slosh : bool
+        Also require each slosh mode to be gain or phase stabilised (it is always
+        covered by the crossover margins).
+    min_delay_margin_s : float
+        Required delay margin (0: not checked).
+    min_disk_margin : float
+        Required balanced disk margin ``alpha`` (0: not checked).
+    drift_tolerance_rad_s : float
+        A real closed-loop root with ``|s| <=`` this is the drift root (the
+        drift-minimum law places it at 0, Mori eq. 21): accepted as stable (time
+        constant >= 1/tolerance, default 200 s, longer than a first-stage flight); the
+        crossovers in the drift band, at or below ``tolerance / 2 pi`` Hz (among them
+        the DC phase crossover, ``L(0) = -1``), are then not margins. 0: strict.
     """
 
     gain_margin_db: float = 6.0
     phase_margin_deg: float = 30.0
     mode_gain_db: float = -6.0
     phase_window_deg: tuple[float, float] = (-60.0, 60.0)
+    bending_policy: str = "either"
+    check_slosh: bool = False
+    min_delay_margin_s: float = 0.0
+    min_disk_margin: float = 0.0
+    drift_tolerance_rad_s: float = 5e-3
 
     def __post_init__(self):
-        lo, hi = self.phase_window_deg
-        if not (self.gain_margin_db > 0 and self.phase_margin_deg > 0 and lo < hi
-                and self.mode_gain_db < 0 and hi - lo < 360):
-            raise InputError(f"Requirements: invalid values {self!r}")
+        lo, hi = (float(x) for x in self.phase_window_deg)
+        object.__setattr__(self, "phase_window_deg", (lo, hi))
+        checks = (
+            ("gain_margin_db", self.gain_margin_db > 0, "> 0"),
+            ("phase_margin_deg", 0 < self.phase_margin_deg < 180, "in (0, 180)"),
+            ("mode_gain_db", self.mode_gain_db < 0, "< 0"),
+            ("phase_window_deg", lo < hi and hi - lo < 360, "LO < HI, HI - LO < 360"),
+            ("min_delay_margin_s", self.min_delay_margin_s >= 0, ">= 0"),
+            ("min_disk_margin", 0 <= self.min_disk_margin < 2, "in [0, 2)"),
+            ("drift_tolerance_rad_s", self.drift_tolerance_rad_s >= 0, ">= 0"),
+        )
+        for name, ok, need in checks:
+            value = getattr(self, name)
+            if not ok or not np.all(np.isfinite(value)):
+                raise InputError(f"Requirements: {name}={value!r} must be finite and {need}")
+        if self.bending_policy not in _POLICIES:
+            raise InputError(f"Requirements: bending_policy={self.bending_policy!r} is not one "
+                             f"of {_POLICIES}")
+
+    @property
+    def drift_band_hz(self) -> float:
+        """Upper edge of the drift band, ``drift_tolerance_rad_s / 2 pi`` (Hz)."""
+        return self.drift_tolerance_rad_s / (2.0 * np.pi)
 
 
 @dataclass(frozen=True)

@@ -19,14 +19,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lvctl.core.options import resolve_options
 from lvctl.errors import InputError
+from lvctl.signoff.options import SignoffOptions
 from lvctl.signoff.slices import SignoffResult, SignoffSpec, slice_margins
 from lvctl.signoff.guidance import DriftGuidance, guidance_signoff
-from lvctl.signoff.loops import sampled_loops
+from lvctl.models import linear_models, slice_data
+from lvctl.signoff.dispersions import Dispersion
+from lvctl.signoff.loops import gain_matrix, sampled_loops
 
-_DEFAULT_GUIDANCE = DriftGuidance()
-
-__all__ = ["VehicleSignoff", "vehicle_signoff", "guidance_failures", "summary_text"]
+__all__ = ["SignoffOptions", "VehicleSignoff", "vehicle_signoff", "guidance_failures",
+           "summary_text"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,24 +83,9 @@ def guidance_failures(so: VehicleSignoff) -> list[tuple[float, str]]:
     return out
 
 
-def vehicle_signoff(
-    vehicle,
-    gains,
-    t_s,
-    *,
-    filter=None,
-    channel_filters: dict | None = None,
-    sample_time_s: float = 0.025,
-    delay_s: float = 0.0,
-    prewarp_hz: float | None = None,
-    n_modes: int | None = None,
-    slosh: bool = True,
-    dispersions=None,
-    spec: SignoffSpec | None = None,
-    guidance: DriftGuidance | None = _DEFAULT_GUIDANCE,
-    guidance_q_Pa: float = 2000.0,
-    trajectory=None,
-) -> VehicleSignoff:
+def vehicle_signoff(vehicle, gains, t_s, *, filter=None, channel_filters: dict | None = None,
+                    trajectory=None, options: SignoffOptions | None = None,
+                    **changes) -> VehicleSignoff:
     """Sign off a schedule + filters on a vehicle at slices ``t_s``.
 
     Parameters
@@ -106,22 +94,15 @@ def vehicle_signoff(
     gains : GainSchedule, Gains or array
     t_s : array_like
         Slice times (within the trajectory).
-    filter, channel_filters, sample_time_s, delay_s, prewarp_hz :
+    filter, channel_filters :
         As for :func:`~lvctl.signoff.loops.sampled_loops`.
-    n_modes : int, optional
-        Bending modes kept (default: the vehicle's).
-    slosh : bool
-        Keep the slosh masses.
-    dispersions : sequence of Dispersion, optional
-        Also sign off these cases (:mod:`lvctl.design.templates`); default
-        nominal only.
-    spec : SignoffSpec, optional
-    guidance : DriftGuidance or None
-        Outer loop checked after max q; None: not checked.
-    guidance_q_Pa : float
-        Slices after max q with dynamic pressure below this are "after the atmosphere".
     trajectory : optional
         Trajectory of the slices (default: the vehicle's nominal), e.g. an optimised one.
+    options : SignoffOptions, optional
+        Sample time, delay, prewarping, modes, slosh, dispersions, requirements
+        (``spec``) and the guidance check.
+    **changes
+        Fields of :class:`SignoffOptions` overriding ``options``.
 
     Returns
     -------
@@ -131,16 +112,15 @@ def vehicle_signoff(
     ----------
     Mori (1999), section 5, eq. 26-27, Fig. 13.
     """
-    from lvctl.models import linear_models, slice_data
-
-    spec = SignoffSpec() if spec is None else spec
+    o = resolve_options(SignoffOptions, options, changes, where="vehicle_signoff")
+    spec, sample_time_s, delay_s, prewarp_hz = o.spec, o.sample_time_s, o.delay_s, o.prewarp_hz
+    n_modes, slosh, dispersions, guidance = o.n_modes, o.slosh, o.dispersions, o.guidance
+    guidance_q_Pa = o.guidance_q_Pa
     t = np.atleast_1d(np.asarray(t_s, dtype=float))
     if t.size < 1 or not np.all(np.isfinite(t)):
         raise InputError(f"vehicle_signoff: slice times {t_s!r} must be finite")
     sd = slice_data(vehicle, t, n_modes=n_modes, slosh=slosh, loads=False,
                     trajectory=trajectory)
-    from lvctl.signoff.dispersions import Dispersion
-
     cases = [Dispersion("nominal")] + [d for d in (dispersions or ()) if d.name != "nominal"]
     control = {}
     for d in cases:
@@ -164,8 +144,6 @@ def vehicle_signoff(
 
 
 def _gains_at(gains, t):
-    from lvctl.signoff.loops import gain_matrix
-
     return gain_matrix(gains, t)
 
 

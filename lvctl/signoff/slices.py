@@ -42,6 +42,7 @@ from lvctl.stability.freqresp import freqresp_batch
 from lvctl.stability.margins import loop_response, margins
 from lvctl.signoff.checks import SignoffSpec, SliceMargins, check_slice
 from lvctl.signoff.loops import SampledLoops
+from lvctl.io import write_table
 
 __all__ = ["SignoffSpec", "SliceMargins", "SignoffResult", "slice_margins", "check_slice"]
 
@@ -152,13 +153,11 @@ class SignoffResult:
         -------
         pathlib.Path
         """
-        from lvctl.io import write_table
-
         req = self.spec.requirements
         info = {"case": self.label, "sample_time_s": self.loops.dt,
                 "delay_s": self.loops.delay_s,
                 "requirements": f"|GM|>={req.gain_margin_db:g} dB; PM>={req.phase_margin_deg:g} "
-                                f"deg; bending {self.spec.bending_policy}: gain<="
+                                f"deg; bending {req.bending_policy}: gain<="
                                 f"{req.mode_gain_db:g} dB or phase in {req.phase_window_deg}",
                 "stabilised_code": "0 none, 1 gain, 2 phase", **(meta or {})}
         cols = {}
@@ -225,6 +224,6 @@ def slice_margins(
         rigid_hi = spec.rigid_fraction * (float(fb.min()) if fb.size else nyq)
         out.append(check_slice(m, t_s=loops.t_s[k], mode_names=loops.mode_names,
                                mode_freq_hz=fk, bending_mask=bend, rigid_hi_hz=rigid_hi,
-                               spec=spec, grid_response=resp[k]))
+                               spec=spec, grid_response=resp[k], grid_hz=f))
     return SignoffResult(slices=tuple(out), loops=loops, spec=spec, freq_hz=f, response=resp,
                          label=label)

@@ -24,6 +24,8 @@ import control
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.autopilot import GainSchedule, Gains
+from lvctl.signoff.loops import measurement_indices
 
 __all__ = ["LoopSet", "FilterSet", "controller_matrices", "open_loops", "closed_loops"]
 
@@ -137,7 +139,6 @@ class LoopSet:
 
 
 def _gain_matrix(gains, t_s: np.ndarray) -> np.ndarray:
-    from lvctl.autopilot import GainSchedule, Gains
 
     if isinstance(gains, GainSchedule):
         g = gains.at(t_s)
@@ -157,7 +158,6 @@ def _gain_matrix(gains, t_s: np.ndarray) -> np.ndarray:
 
 
 def _plant_parts(plant):
-    from lvctl.signoff.loops import measurement_indices
 
     im, ib = measurement_indices(plant)
     if np.abs(plant.D[:, im, ib]).max() > 0:

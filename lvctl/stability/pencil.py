@@ -2,7 +2,8 @@
 
 References
 ----------
-.. [1] Hopkins, A. & Davis, R., "Shuttle pogo-control interaction", 1972:
+.. [1] Hopkins, A. S. & Davis, W. F., "Interaction of the Space Shuttle control system
+   with pogo", 1972:
    structure, feedline, engine and control assembled as a quadratic pencil on a
    mixed state vector; closed-loop frequencies and damping from its roots.
 """

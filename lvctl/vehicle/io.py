@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import os
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 
 import tomli_w
 
 from lvctl.data import vehicle_path
+from lvctl.core.toml import read_toml
 from lvctl.errors import VehicleError
 from lvctl.io.atomic import atomic_write
 from lvctl.vehicle._reader import Problems, read_dataclass, to_mapping
@@ -59,19 +59,16 @@ def load_vehicle(path: str | os.PathLike) -> Vehicle:
         The file is missing, is not valid TOML (the message gives the line), or
         describes an invalid vehicle (every problem is listed).
     """
+    if not str(path).strip():
+        raise VehicleError("an empty vehicle name or path was given")
     p = Path(path)
     if not p.exists() and vehicle_path(str(path)) is not None:
         p = vehicle_path(str(path))
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise VehicleError("no such file or bundled vehicle", path=str(path)) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise VehicleError(f"cannot read: {exc}", path=str(path)) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise VehicleError(f"TOML syntax error: {exc}", path=str(p)) from None
+    if not p.exists():
+        raise VehicleError("no such file or bundled vehicle", path=str(path))
+    data, problems = read_toml(p, what="vehicle file")
+    if problems:
+        raise VehicleError(problems, path=str(p))
     return vehicle_from_mapping(data, source=str(p))
 
 

@@ -17,9 +17,13 @@ References
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from lvctl.errors import InputError
 
 __all__ = ["CylinderSlosh", "cylinder_first_mode", "domed_cylinder_first_mode",
            "with_slosh_damping", "XI_1"]
@@ -127,8 +131,6 @@ def domed_cylinder_first_mode(
     """
     k = float(bulkhead_ratio)
     if not (np.isfinite(k) and 0.0 < k <= 1.0):
-        from lvctl.errors import InputError
-
         raise InputError(f"domed_cylinder_first_mode: bulkhead_ratio={bulkhead_ratio!r} must be "
                          "in (0, 1]")
     flat = cylinder_first_mode(radius_m, fill_height_m, axial_accel_m_s2)
@@ -170,11 +172,6 @@ def with_slosh_damping(vehicle, damping: float, *, tanks=None):
     Sleeper (1966), NASA TN D-3631, p. 17 (slosh damping 0.005); Abramson (1966),
     NASA SP-106, chapter 4 (damping of liquid motions, ring baffles).
     """
-    import dataclasses
-    import math
-
-    from lvctl.errors import InputError
-
     d = float(damping)
     if not (math.isfinite(d) and 0.0 < d < 1.0):
         raise InputError(f"slosh damping = {damping!r}: must lie in (0, 1)")

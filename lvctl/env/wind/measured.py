@@ -29,6 +29,7 @@ import numpy as np
 
 from lvctl.env.wind.ensemble import WindEnsemble
 from lvctl.env.wind.profile import (
+    MAX_WIND_M_S,
     VectorWindProfile,
     WindProfile,
     east_north_from_speed_direction,
@@ -45,9 +46,8 @@ __all__ = [
     "read_ensemble_dir",
 ]
 
-#: Largest credible horizontal wind speed; the strongest jet-stream winds
-#: measured are about 110-130 m/s, so a larger value is a unit or data error.
-MAX_SPEED_M_S = 200.0
+#: Largest credible horizontal wind speed (:data:`lvctl.env.wind.profile.MAX_WIND_M_S`).
+MAX_SPEED_M_S = MAX_WIND_M_S
 _ALT_RANGE_M = (-500.0, 100_000.0)
 
 _VECTOR_GROUPS = (("speed_m_s", "direction_deg"), ("east_m_s", "north_m_s"))

@@ -77,6 +77,11 @@ def uniform_grid(bottom_m: float, top_m: float, step_m: float) -> np.ndarray:
     return bottom_m + step_m * np.arange(n)
 
 
+#: Largest credible horizontal wind speed, m/s: the strongest jet-stream winds measured
+#: are about 110-130 m/s, so a larger value is a unit or data error.
+MAX_WIND_M_S = 200.0
+
+
 @dataclass(frozen=True)
 class WindProfile:
     """In-plane horizontal wind along altitude (positive uprange: a headwind).
@@ -106,6 +111,11 @@ class WindProfile:
         if alt.shape != w.shape:
             raise InputError(f"{where}: altitude_m has {alt.size} values, wind_m_s {w.size}")
         _check_altitude(alt, where=where)
+        k = int(np.argmax(np.abs(w))) if w.size else 0
+        if w.size and abs(w[k]) > MAX_WIND_M_S:
+            raise InputError(f"{where}: wind_m_s = {w[k]:g} at {alt[k]:g} m exceeds "
+                             f"{MAX_WIND_M_S:g} m/s (the strongest jet streams measured are "
+                             "about 130 m/s)")
         object.__setattr__(self, "altitude_m", alt)
         object.__setattr__(self, "wind_m_s", w)
 
@@ -235,6 +245,12 @@ class VectorWindProfile:
         if not (alt.shape == u.shape == v.shape):
             raise InputError(f"{where}: altitude_m, east_m_s, north_m_s differ in length")
         _check_altitude(alt, where=where)
+        sp = np.hypot(u, v)
+        k = int(np.argmax(sp)) if sp.size else 0
+        if sp.size and sp[k] > MAX_WIND_M_S:
+            raise InputError(f"{where}: wind speed {sp[k]:g} m/s at {alt[k]:g} m exceeds "
+                             f"{MAX_WIND_M_S:g} m/s (the strongest jet streams measured are "
+                             "about 130 m/s)")
         object.__setattr__(self, "altitude_m", alt)
         object.__setattr__(self, "east_m_s", u)
         object.__setattr__(self, "north_m_s", v)

@@ -1,0 +1,101 @@
+"""One TOML reader for every lvctl input file: vehicles, filter files, feed files.
+
+:func:`read_toml` turns every way a file can be unreadable into a list of problems
+naming the file (and, for a bad value, the key path and the value): missing, a folder,
+no permission, bytes that are not UTF-8 or a byte-order mark, a TOML syntax error (with
+its line), nesting deeper than :data:`MAX_DEPTH`, integers too large to be a float, and
+an empty document.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tomllib
+from pathlib import Path
+
+__all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_toml", "toml_problems"]
+
+#: Deepest nesting of tables and arrays accepted (lvctl's formats need 4).
+MAX_DEPTH = 16
+#: Largest input file read, bytes (lvctl's bundled files are under 200 kB).
+MAX_FILE_BYTES = 64 * 2**20
+_FLOAT_MAX = sys.float_info.max
+
+
+def toml_problems(data, *, max_depth: int = MAX_DEPTH) -> list[str]:
+    """Problems of a parsed document that no schema should meet: depth, huge integers.
+
+    Parameters
+    ----------
+    data : dict
+        Parsed TOML.
+    max_depth : int
+        Deepest nesting accepted.
+
+    Returns
+    -------
+    list of str
+        ``"<key path> = <value>: <problem>"`` per problem (empty when none).
+    """
+    out: list[str] = []
+    stack = [("", data, 0)]
+    while stack:
+        path, v, depth = stack.pop()
+        if depth > max_depth:
+            out.append(f"{path or '<document>'}: nested deeper than {max_depth} levels")
+            continue
+        if isinstance(v, dict):
+            stack.extend((f"{path}.{k}" if path else str(k), x, depth + 1) for k, x in v.items())
+        elif isinstance(v, list):
+            stack.extend((f"{path}[{i}]", x, depth + 1) for i, x in enumerate(v))
+        elif isinstance(v, int) and not isinstance(v, bool) and abs(v) > _FLOAT_MAX:
+            digits = len(str(abs(v))) if abs(v).bit_length() < 14000 else "> 4000"
+            out.append(f"{path} = an integer of {digits} digits: too large for a float")
+    return sorted(out)
+
+
+def read_toml(path: str | os.PathLike, *, what: str = "file") -> tuple[dict | None, list[str]]:
+    """Read a TOML file; return ``(data, problems)`` with ``data`` None on a problem.
+
+    Parameters
+    ----------
+    path : path-like
+    what : str
+        What the file is (for messages, e.g. ``"filter file"``).
+
+    Returns
+    -------
+    (dict or None, list of str)
+        Problems do not repeat the path; the caller's error class adds it.
+    """
+    p = Path(path)
+    try:
+        if p.is_dir():
+            return None, [f"is a folder, not a {what}"]
+        size = p.stat().st_size
+        if size > MAX_FILE_BYTES:
+            return None, [f"{size} bytes: larger than any {what} ({MAX_FILE_BYTES} bytes)"]
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        return None, ["no such file"]
+    except OSError as exc:
+        return None, [f"cannot read: {exc.strerror or exc}"]
+    if raw.startswith(b"\xef\xbb\xbf"):
+        return None, ["starts with a byte-order mark (save it as UTF-8 without BOM)"]
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        return None, [f"not a text file (byte {exc.start} is not UTF-8)"]
+    if not text.strip():
+        return None, [f"empty {what}"]
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        return None, [f"TOML syntax error: {exc}"]
+    except RecursionError:
+        return None, [f"nested deeper than {MAX_DEPTH} levels"]
+    except ValueError as exc:  # e.g. an integer beyond Python's digit limit
+        return None, [f"unreadable value: {exc}"]
+    bad = toml_problems(data)
+    return (None, bad) if bad else (data, [])

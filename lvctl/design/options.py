@@ -1,0 +1,173 @@
+"""Options of the design searches: :func:`codesign` and :func:`design_bending_filter`.
+
+Each function takes its options object and, for convenience, any field as a keyword
+overriding it (:func:`lvctl.core.options.resolve_options`). The defaults are named
+here only.
+
+References
+----------
+Mori (1999), section 5 (25 ms digital autopilot); Jang et al. (Ares-I bending-filter
+optimisation over slices and dispersions).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from lvctl.errors import InputError
+from lvctl.signoff.dispersions import DEFAULT_DISPERSIONS
+from lvctl.signoff.requirements import Requirements
+
+__all__ = ["CodesignOptions", "FilterDesignOptions"]
+
+_LAWS = ("attitude", "drift-minimum", "load-relief")
+
+
+def _check_budget(where: str, opts) -> None:
+    for name in ("maxiter", "popsize"):
+        v = getattr(opts, name)
+        if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+            raise InputError(f"{where}: {name}={v!r} must be an integer >= 1")
+    if not isinstance(opts.seed, int) or isinstance(opts.seed, bool):
+        raise InputError(f"{where}: seed={opts.seed!r} must be an integer")
+    t = opts.sample_time_s
+    if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
+        raise InputError(f"{where}: sample_time_s={t!r} must be finite and > 0")
+    if not isinstance(opts.requirements, Requirements):
+        raise InputError(f"{where}: requirements={opts.requirements!r} is not a "
+                         "lvctl.signoff.Requirements")
+
+
+@dataclass(frozen=True)
+class CodesignOptions:
+    """Options of :func:`lvctl.design.codesign` (all keyword, all optional).
+
+    Attributes
+    ----------
+    law : {"drift-minimum", "attitude", "load-relief"}
+        Control law of :func:`lvctl.autopilot.design_gains`.
+    accelerometer_station_m : float, optional
+        Default: the vehicle's accelerometer for the laws that use one.
+    dispersions : sequence of Dispersion, optional
+        Default :data:`~lvctl.signoff.DEFAULT_DISPERSIONS`.
+    channel_filters : dict, optional
+        Fixed per-measurement filters (the accelerometer's is replaced when the space
+        searches its corner).
+    sample_time_s : float
+        Control period.
+    requirements : lvctl.signoff.Requirements
+        What "met" means (the sign-off's rule).
+    margin_target, lag_weight : float
+        Objective ``-min(worst slack, target) + lag_weight * lag(0.15 Hz) / 90``.
+    n_freq : int
+        Log grid points (:func:`lvctl.design.search.search_grid_hz`).
+    maxiter, popsize, seed : int
+        Differential evolution.
+    x0 : sequence of float, optional
+        A starting point (schedule coordinates then template coordinates) placed in
+        the initial population with a cloud around it.
+    polish_evaluations : int
+        Then a Nelder-Mead search from the best point with this many evaluations
+        (0: none).
+    design_slices : int, optional
+        Search on this many of the slices (evenly picked), every dispersion; default
+        all.
+    refine_rounds, add_per_round : int
+        Outer approximation: after the search, evaluate every slice, add up to
+        ``add_per_round`` loops worse than the design grid's worst, polish again;
+        repeat up to ``refine_rounds`` times. The result is scored on every slice.
+    progress : bool
+        Print the best objective after each generation (to stderr).
+    """
+
+    law: str = "drift-minimum"
+    accelerometer_station_m: float | None = None
+    dispersions: Sequence | None = None
+    channel_filters: dict | None = None
+    sample_time_s: float = 0.025
+    requirements: Requirements = field(default_factory=Requirements)
+    margin_target: float = 0.2
+    lag_weight: float = 0.02
+    n_freq: int = 1200
+    maxiter: int = 60
+    popsize: int = 10
+    seed: int = 0
+    x0: Sequence[float] | None = None
+    polish_evaluations: int = 0
+    design_slices: int | None = None
+    refine_rounds: int = 0
+    add_per_round: int = 6
+    progress: bool = False
+
+    def __post_init__(self):
+        if self.requirements is None:
+            object.__setattr__(self, "requirements", Requirements())
+        if self.dispersions is None:
+            object.__setattr__(self, "dispersions", DEFAULT_DISPERSIONS)
+        object.__setattr__(self, "dispersions", tuple(self.dispersions))
+        _check_budget("codesign", self)
+        if self.law not in _LAWS:
+            raise InputError(f"codesign: law={self.law!r} is not one of {_LAWS}")
+        if not self.dispersions:
+            raise InputError("codesign: dispersions is empty")
+        for name in ("n_freq", "polish_evaluations", "refine_rounds", "add_per_round"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < (16 if name == "n_freq"
+                                                                     else 0):
+                raise InputError(f"codesign: {name}={v!r} must be an integer >= "
+                                 f"{16 if name == 'n_freq' else 0}")
+        if self.design_slices is not None and (not isinstance(self.design_slices, int)
+                                               or self.design_slices < 1):
+            raise InputError(f"codesign: design_slices={self.design_slices!r} must be an "
+                             "integer >= 1")
+        for name in ("margin_target", "lag_weight"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise InputError(f"codesign: {name}={v!r} must be finite and >= 0")
+
+
+@dataclass(frozen=True)
+class FilterDesignOptions:
+    """Options of :func:`lvctl.design.design_bending_filter` (all keyword, all optional).
+
+    Attributes
+    ----------
+    dispersions : sequence of Dispersion
+        Plants the filter must stabilise (default nominal, low, high).
+    sample_time_s, delay_s : float
+        Control period and computation delay.
+    n_modes : int, optional
+        Bending modes kept (default: the vehicle's).
+    rigid_band_hz : float
+        Upper edge of the rigid band of the Ares-I windows.
+    requirements : lvctl.signoff.Requirements
+    maxiter, popsize, seed : int
+        Differential evolution.
+    """
+
+    dispersions: Sequence = DEFAULT_DISPERSIONS
+    sample_time_s: float = 0.025
+    delay_s: float = 0.0
+    n_modes: int | None = None
+    rigid_band_hz: float = 0.3
+    requirements: Requirements = field(default_factory=Requirements)
+    maxiter: int = 40
+    popsize: int = 10
+    seed: int = 0
+
+    def __post_init__(self):
+        if self.requirements is None:
+            object.__setattr__(self, "requirements", Requirements())
+        object.__setattr__(self, "dispersions", tuple(self.dispersions))
+        _check_budget("design_bending_filter", self)
+        if not self.dispersions:
+            raise InputError("design_bending_filter: dispersions is empty")
+        for name in ("delay_s", "rigid_band_hz"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise InputError(f"design_bending_filter: {name}={v!r} must be finite and >= 0")
+        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
+            raise InputError(f"design_bending_filter: n_modes={self.n_modes!r} must be an "
+                             "integer >= 0")
