@@ -1,6 +1,6 @@
 """Generate ``docs/api.md`` from the code: each package's ``__all__``, in layer order.
 
-Run: ``.venv/bin/python docs/make_api.py`` (``tests/test_docs_api.py`` fails when the
+Run: ``.venv/bin/python docs/make_api.py`` (``tests/project/test_docs_api.py`` fails when the
 page is stale). Each entry is the object's signature (functions and classes) and the
 first line of its docstring.
 """

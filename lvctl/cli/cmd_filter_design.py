@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import SEED, count, real, schedule_covers
+from lvctl.cli._types import SEED, count, real
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
 
@@ -66,92 +66,38 @@ def run(args: argparse.Namespace) -> int:
     """Design the filter; return 0 if it meets the requirements, else 1."""
     from pathlib import Path
 
-    import numpy as np
-
     from lvctl.autopilot import GainSchedule
-    from lvctl.errors import InputError
-    from lvctl.design.filter_file import FilterFile, FilterSection, write_filter
+    from lvctl.design.filter_file import write_filter
+    from lvctl.design.filter_job import FilterJob, filter_design_vehicle
     from lvctl.io import atomic_outputs, write_table
-    from lvctl.design.templates import (
-        DEFAULT_DISPERSIONS,
-        design_bending_filter,
-        dispersed_plants,
-        saturn_sections,
-        saturn_template,
-    )
-    from lvctl.signoff.loops import sampled_loops
-    from lvctl.design.search import search_filter
     from lvctl.vehicle import load_vehicle
 
-    vehicle = load_vehicle(args.vehicle)
-    sched = GainSchedule.from_csv(args.schedule)
-    traj = vehicle.nominal
-    if traj is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")
-    if args.slices < 2:
-        raise InputError(f"--slices {args.slices} must be >= 2")
-    t0 = args.t_start if args.t_start is not None else max(float(sched.t_s[0]),
-                                                             float(traj.t_s[0]))
-    t1 = args.t_end if args.t_end is not None else min(float(sched.t_s[-1]),
-                                                       float(traj.t_s[-1]))
-    if not (traj.t_s[0] <= t0 < t1 <= traj.t_s[-1]):
-        raise InputError(f"need {traj.t_s[0]:g} <= --t-start < --t-end <= {traj.t_s[-1]:g} s "
-                         f"(got {t0}, {t1})")
-    schedule_covers(sched, t0, t1, args.schedule)
-    t = np.linspace(t0, t1, args.slices)
-    chan_sec = {}
-    chan = {}
-    if args.accelerometer_filter_hz:
-        fa = float(args.accelerometer_filter_hz)
-        sec = (FilterSection("low_pass_1", {"corner_hz": fa}) if args.accelerometer_damping is None
-               else FilterSection("low_pass_2", {"freq_hz": fa,
-                                                 "damping": float(args.accelerometer_damping)}))
-        chan_sec["a_acc"] = (sec,)
-        chan["a_acc"] = sec.build("--accelerometer-filter")
-    disp = DEFAULT_DISPERSIONS[:1] if args.no_dispersions else DEFAULT_DISPERSIONS
-    tpl = saturn_template(second_lead=args.second_lead)
-    if args.method == "windows":
-        d = design_bending_filter(vehicle, sched, t, template=tpl, channel_filters=chan,
-                                  dispersions=disp, sample_time_s=args.sample_time_s,
-                                  n_modes=args.modes, maxiter=args.maxiter,
-                                  popsize=args.popsize, seed=args.seed,
-                                  requirements=requirements_from_args(args))
-        params, worst, meets = d.params, float(d.worst_slack), bool(d.meets)
-        n_stable, n_loops = int(d.table["closed_loop_stable"].sum()), len(d.table["time_s"])
-        n_eval = d.n_evaluations
-    else:
-        plants = dispersed_plants(vehicle, t, dispersions=disp, n_modes=args.modes)
-        loops = [sampled_loops(lm, sched, channel_filters=chan,
-                               sample_time_s=args.sample_time_s) for lm in plants.values()]
-        d = search_filter(loops, tpl, maxiter=args.maxiter, popsize=args.popsize,
-                          seed=args.seed, requirements=requirements_from_args(args))
-        params, worst = d.params, d.worst_slack
-        meets = bool(worst >= 0 and d.stable.all())
-        n_stable, n_loops, n_eval = int(d.stable.sum()), int(d.stable.size), d.n_evaluations
-    ff = FilterFile(
-        name=f"{vehicle.name}_bending_filter", forward=saturn_sections(params),
-        channels=chan_sec, sample_time_s=float(args.sample_time_s),
-        design={"tool": "lvctl filter-design", "vehicle": vehicle.name,
-                "schedule": str(args.schedule), "slices": int(args.slices),
-                "t_start_s": float(t0), "t_end_s": float(t1), "method": args.method,
-                "dispersions": ", ".join(x.name for x in disp),
-                "worst_slack": float(worst), "meets": meets, "closed_loops_stable": n_stable,
-                "loops": n_loops, "evaluations": int(n_eval)})
+    job = FilterJob(method=args.method, slices=args.slices, t_start_s=args.t_start,
+                    t_end_s=args.t_end, sample_time_s=args.sample_time_s,
+                    accelerometer_filter_hz=args.accelerometer_filter_hz,
+                    accelerometer_damping=args.accelerometer_damping,
+                    second_lead=args.second_lead, n_modes=args.modes,
+                    dispersions=not args.no_dispersions,
+                    requirements=requirements_from_args(args), maxiter=args.maxiter,
+                    popsize=args.popsize, seed=args.seed)
+    d = filter_design_vehicle(load_vehicle(args.vehicle), GainSchedule.from_csv(args.schedule),
+                              job=job, schedule_name=str(args.schedule))
     out = Path(args.out)
     written = [str(out)]
     with atomic_outputs() as outs:  # the filter and its table, or neither
-        write_filter(outs.path(out), ff)
-        if args.method == "windows":
+        write_filter(outs.path(out), d.filter_file)
+        if d.table is not None:
             tab = Path(args.table) if args.table else out.with_suffix(".csv")
-            cols = {k: np.where(np.isfinite(v), v, -999.0) for k, v in d.table.items()}
-            write_table(outs.path(tab), cols,
+            write_table(outs.path(tab), d.table,
                         comment="lvctl filter-design table (-999: no crossover)",
-                        meta={"dispersion_index": ", ".join(d.dispersions)})
+                        meta={"dispersion_index": d.dispersion_index})
             written.append(str(tab))
-    print(f"{vehicle.name}: {n_loops} loops ({len(t)} slices {t0:g}-{t1:g} s x {len(disp)} "
-          f"dispersions), {n_eval} filter evaluations ({args.method})")
-    print(f"  worst slack {worst:+.3f}; closed loops stable {n_stable}/{n_loops}; "
-          f"{'meets' if meets else 'does NOT meet'} the requirements (on the design grid; "
+    n_disp = len(d.filter_file.design["dispersions"].split(", "))
+    print(f"{d.filter_file.design['vehicle']}: {d.n_loops} loops ({len(d.t_s)} slices "
+          f"{d.t_s[0]:g}-{d.t_s[-1]:g} s x {n_disp} dispersions), {d.n_evaluations} filter "
+          f"evaluations ({args.method})")
+    print(f"  worst slack {d.worst_slack:+.3f}; closed loops stable {d.n_stable}/{d.n_loops}; "
+          f"{'meets' if d.meets else 'does NOT meet'} the requirements (on the design grid; "
           "sign off with lvctl stability)")
     print(f"  wrote {' and '.join(written)}")
-    return 0 if meets else 1
+    return 0 if d.meets else 1

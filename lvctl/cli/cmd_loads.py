@@ -2,8 +2,8 @@
 
 Examples::
 
-    lvctl loads saturn_v_class --winds 200 --seed 1 --out loads/
-    lvctl loads saturn_v_class --schedule gains.csv --winds profiles/ --out loads/
+    lvctl loads saturn_v_class --sleeper-autopilot --winds 200 --seed 1 --out loads/
+    lvctl loads saturn_v_class --schedule gains.csv --filter f.toml --winds profiles/ --out loads/
     lvctl loads my_vehicle.toml --winds 1000 --scheduler tcp://host:8786 --out loads/
 
 The window starts by default when the dynamic pressure first reaches 10 % of its maximum
@@ -11,11 +11,12 @@ The window starts by default when the dynamic pressure first reaches 10 % of its
 rest, so the winds fade in over ``--ramp-s`` seconds, which are left out of the peaks.
 ``--winds N`` draws N seeded SYNTHETIC profiles (von Karman, ``--sigma-m-s``,
 ``--length-m``) about the mean of lvctl's bundled example ensemble; ``--winds DIR`` reads
-every CSV profile in a folder (lvctl.env.wind.read_ensemble_dir). Without
-``--schedule`` the autopilot is Sleeper's (1966) attitude-attitude-rate law
-``a0 = 0.501 - 0.002014 t``, ``a1 = 1.039 - 0.00449 t`` s with his 0.239 Hz lag filter
-(designed for saturn_v_class; give a schedule for other vehicles). A schedule CSV is read
-by ``GainSchedule.from_csv`` and used with the same lag filter unless ``--no-lag``.
+every CSV profile in a folder (lvctl.env.wind.read_ensemble_dir). The autopilot is the
+schedule CSV of ``--schedule`` (``GainSchedule.from_csv``) with the filters of
+``--filter`` (none without it), or, with ``--sleeper-autopilot``, Sleeper's (1966)
+attitude-attitude-rate law ``a0 = 0.501 - 0.002014 t``, ``a1 = 1.039 - 0.00449 t`` s with
+his 0.239 Hz lag filter, designed for a Saturn V (``--no-lag`` leaves the lag out). No
+other vehicle's design is flown without being asked for: one of the two is required.
 
 Writes ``peaks.csv`` (peak magnitude of every output per profile), ``percentiles.csv``
 (99 % and 99.8 %), ``envelope.csv`` (bending moment and equivalent axial load along the
@@ -26,7 +27,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import SEED, count, real, schedule_covers, time_window
+from lvctl.cli._types import SEED, count, output_folder, real, schedule_covers, time_window
 import sys
 from pathlib import Path
 
@@ -55,10 +56,14 @@ def register(subparsers) -> None:
                    help="folder of wind profile CSVs, or a number N of generated profiles")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--schedule", type=Path, help="gain schedule CSV (GainSchedule.to_csv)")
-    p.add_argument("--no-lag", action="store_true", help="omit Sleeper's 0.239 Hz lag filter")
+    p.add_argument("--sleeper-autopilot", action="store_true",
+                   help="fly Sleeper's (1966) Saturn V gains and 0.239 Hz lag filter instead "
+                        "of a --schedule")
+    p.add_argument("--no-lag", action="store_true",
+                   help="with --sleeper-autopilot: omit Sleeper's lag filter")
     p.add_argument("--filter", type=Path,
-                   help="filter file (lvctl-filter TOML, e.g. from lvctl filter-design); "
-                        "replaces the lag filter")
+                   help="filter file (lvctl-filter TOML, e.g. from lvctl codesign) flown "
+                        "with the schedule")
     p.add_argument("--seed", type=SEED, default=1, help="seed of generated profiles")
     p.add_argument("--sigma-m-s", type=real(lo=0.0), default=6.0, help="generated profiles: sigma")
     p.add_argument("--length-m",
@@ -104,7 +109,6 @@ def _winds(args):
 def run(args: argparse.Namespace) -> int:
     """Run the loads analysis; return the exit code."""
     from lvctl.autopilot import GainSchedule
-    from lvctl.filters import sleeper_lag_filter
     from lvctl.io import atomic_write_dir, write_table
     from lvctl.loads import (
         divergence,
@@ -115,22 +119,29 @@ def run(args: argparse.Namespace) -> int:
         station_envelope,
     )
     from lvctl.plot.loads import plot_envelope, plot_exceedance
-    from lvctl.signoff.vehicle_loops import FilterSet
 
     from lvctl.vehicle import load_vehicle
 
+    output_folder(args.out, "--out")
     vehicle = load_vehicle(args.vehicle)
     if vehicle.nominal is None:
         raise InputError(f"vehicle {vehicle.name!r} has no [nominal] trajectory to fly")
+    if (args.schedule is None) == (not args.sleeper_autopilot):
+        raise InputError("give the gain schedule to fly (--schedule CSV, written by lvctl "
+                         "schedule or lvctl codesign) or --sleeper-autopilot (Sleeper's "
+                         "Saturn V autopilot), not both and not neither")
     if args.schedule is not None:
         if not args.schedule.is_file():
             raise InputError(f"--schedule {args.schedule}: no such file")
         gains = GainSchedule.from_csv(args.schedule)
-        filters = None if args.no_lag else FilterSet(forward=sleeper_lag_filter())
+        filters = None
     else:
         gains, filters = sleeper_autopilot()
         if args.no_lag:
             filters = None
+        if args.filter is not None:
+            raise InputError("--filter is flown with a --schedule, not with "
+                             "--sleeper-autopilot")
     if args.filter is not None:
         from lvctl.design.filter_file import read_filter
 

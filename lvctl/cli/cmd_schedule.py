@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, real, time_window
+from lvctl.cli._types import count, real, time_window, trajectory_fits
 from pathlib import Path
 
 import numpy as np
@@ -77,6 +77,8 @@ def run(args: argparse.Namespace) -> int:
     traj = read_trajectory(args.trajectory) if args.trajectory else vehicle.nominal
     if traj is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give --trajectory")
+    if args.trajectory:
+        trajectory_fits(vehicle, traj, args.trajectory)
     t_tab = np.asarray(traj.t_s, dtype=float)
     t0, t1 = time_window(args, float(t_tab[0]), float(t_tab[-1]),
                          what=f"the trajectory of {args.trajectory or vehicle.name}")

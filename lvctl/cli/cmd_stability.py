@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, real, schedule_covers
+from lvctl.cli._types import count, output_folder, real, schedule_covers
 import sys
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -78,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.signoff.run import summary_text, vehicle_signoff
     from lvctl.vehicle import load_vehicle
 
+    output_folder(args.report, "--report")
     vehicle = load_vehicle(args.vehicle)
     if args.slosh_damping is not None:
         from lvctl.vehicle import with_slosh_damping

@@ -35,6 +35,9 @@ _EXPORTS = {
     "CodesignJob": "codesign_job",
     "CodesignDesign": "codesign_job",
     "codesign_vehicle": "codesign_job",
+    "FilterJob": "filter_job",
+    "FilterJobResult": "filter_job",
+    "filter_design_vehicle": "filter_job",
     "codesign": "codesign",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

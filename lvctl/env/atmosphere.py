@@ -194,7 +194,7 @@ def us76(h_m: np.ndarray | float, *, extrapolate: bool = False) -> AtmosphereSta
 _Z_KINKS = np.concatenate([R_EARTH * _HB[1:] / (R_EARTH - _HB[1:]), [80_000.0, H_MAX_M]])
 _GRID_TOP_M = 130_000.0
 #: Largest deviation (percent) of :func:`atmosphere_casadi` from :func:`us76` over 0-86 km
-#: in T, p, rho or a, measured every 5 m (tests/test_atmosphere.py re-measures it).
+#: in T, p, rho or a, measured every 5 m (tests/unit/test_atmosphere.py re-measures it).
 SMOOTH_MAX_DEVIATION_PCT = 0.01
 
 

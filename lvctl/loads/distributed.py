@@ -91,7 +91,10 @@ def simulate_ensemble(
         return concat_results(parts)
     client, own = _client(scheduler)
     try:
-        mf = client.scatter(model, broadcast=True)
+        # hash=False: a key of its own. Scattered by content hash, the same model sent by
+        # two clients shares one key, and the first client's release can make the
+        # scheduler forget it under the second one's tasks ("lost dependencies").
+        mf = client.scatter(model, broadcast=True, hash=False)
         futs = [client.submit(simulate_batch, mf, aw[a:b], labels=lab(a, b), pure=False,
                               **options) for a, b in bounds]
         parts = [f.result() for f in tqdm(futs, disable=not progress, desc="loads",

@@ -1,7 +1,8 @@
 """Whether a load model's closed loop diverges over its window (one rule, in the library).
 
-A frozen slice whose closed loop has an eigenvalue with real part above ``tol_rad_s``
-grows; what matters for the loads is how much over the time it is flown. The bound
+A frozen slice whose closed loop the sign-off's divergence rule calls unstable
+(:func:`lvctl.signoff.rules.closed_loop`: a root with ``Re s >= 0`` other than the drift
+root) grows; what matters for the loads is how much over the time it is flown. The bound
 ``exp(sum_k max(growth_k, 0) * duration_k)`` over the growing slices is the largest
 amplification of the state over the window: a slow divergence (a drift root) over a
 short time does not spoil the loads, a fast one does.
@@ -12,6 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from lvctl.signoff import rules
+from lvctl.signoff.requirements import Requirements
 
 __all__ = ["Divergence", "divergence", "AMPLIFICATION_LIMIT"]
 
@@ -48,25 +52,32 @@ class Divergence:
         return max(self.slices, key=lambda r: r[1]) if self.slices else None
 
 
-def divergence(model, *, tol_rad_s: float = 5e-3) -> Divergence:
+def divergence(model, *, requirements: Requirements | None = None) -> Divergence:
     """The growing slices of ``model`` and their amplification bound over its window.
+
+    A slice grows when the divergence rule of the sign-off
+    (:func:`lvctl.signoff.rules.closed_loop`) calls its closed loop unstable: a root
+    with ``Re s >= 0`` other than the drift root (real, ``|s| <=
+    drift_tolerance_rad_s``); its growth rate is the largest such real part.
 
     Parameters
     ----------
     model : lvctl.loads.LoadModel
         Frozen closed loops ``A[k]`` flown for ``slice_steps[k] * dt_s`` each.
-    tol_rad_s : float
-        Growth rate below which a slice counts as stable (the drift tolerance of the
-        sign-off, 5e-3 rad/s).
+    requirements : lvctl.signoff.Requirements, optional
+        Its drift tolerance (default 5e-3 rad/s, the sign-off's).
 
     Returns
     -------
     Divergence
     """
+    req = Requirements() if requirements is None else requirements
+    roots = np.linalg.eigvals(np.asarray(model.A, dtype=float))
+    cl = rules.closed_loop(roots, req)
     out, expo = [], 0.0
     for k, t in enumerate(model.slice_t_s):
-        growth = float(np.linalg.eigvals(model.A[k]).real.max())
-        if growth > tol_rad_s:
+        if not cl.stable[k]:
+            growth = float(max(cl.worst_real_rad_s[k], 0.0))
             out.append((float(t), growth))
             expo += growth * float(model.slice_steps[k]) * model.dt_s
     return Divergence(tuple(out), float(np.exp(min(expo, 700.0))), int(model.slice_t_s.size))

@@ -11,7 +11,7 @@ parts kept apart (Ryan & Scoggins (1966), eq. 6; Mori (1999), eq. 8)::
 relief of the rigid accelerations they cause (``a_cg = Z_alpha alpha + Z_beta beta``,
 ``theta'' = mu_alpha alpha + mu_beta beta``); ``M_j`` the slosh mass ahead of the
 station and the rigid relief of its reaction. Every partial vanishes at both ends of
-the body (proved in ``tests/test_loads_equations.py``). Positive moments bend the nose
+the body (proved in ``tests/unit/test_loads_equations.py``). Positive moments bend the nose
 toward ``+z`` (docs/develop.md).
 
 Axial force (Mori (1999), eq. 16; tension positive, compression negative)::

@@ -22,7 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lvctl.core.options import resolve_options
 from lvctl.errors import InputError
+from lvctl.loads.options import LoadModelOptions
 from lvctl.loads.equations import axial_force, mass_above
 from lvctl.models.flight import flight_conditions
 from lvctl.vehicle.equipment import LoadStation
@@ -269,21 +271,8 @@ def _grid(t_span, dt_s: float) -> np.ndarray:
     return t0 + dt_s * np.arange(n + 1)
 
 
-def load_model(
-    vehicle,
-    *,
-    gains,
-    t_span: tuple[float, float],
-    dt_s: float = 0.01,
-    slice_s: float = 1.0,
-    filters=None,
-    trajectory=None,
-    n_modes: int | None = None,
-    slosh: bool = True,
-    stations_m=None,
-    frozen_at_s: float | None = None,
-    ideal_sensors: bool = False,
-) -> LoadModel:
+def load_model(vehicle, *, gains, t_span: tuple[float, float], filters=None, trajectory=None,
+               options: LoadModelOptions | None = None, **changes) -> LoadModel:
     """Closed-loop flexible vehicle over a flight-time window, ready for wind responses.
 
     Parameters
@@ -294,26 +283,14 @@ def load_model(
         Autopilot gains (a schedule is read at the slice times).
     t_span : (float, float)
         Start and end of the simulation (flight time, s).
-    dt_s : float
-        Simulation step.
-    slice_s : float
-        Length of the coefficient slices (a whole number of steps); coefficients are
-        those at each slice's midpoint.
     filters : lvctl.signoff.vehicle_loops.FilterSet, optional
         Shaping filters of the control law.
     trajectory : object, optional
         Default the vehicle's nominal.
-    n_modes : int, optional
-        Bending modes kept.
-    slosh : bool
-        Keep the slosh masses.
-    stations_m : array_like, optional
-        Extra load stations (for load envelopes along the body).
-    frozen_at_s : float, optional
-        Hold the coefficients of this time over the whole window.
-    ideal_sensors : bool
-        Gyros and accelerometer see the rigid body only (no bending at their stations),
-        as in Baron's analog model; the loads still include every mode.
+    options : LoadModelOptions, optional
+        Step, slices, modes, slosh, extra stations, frozen time, ideal sensors.
+    **changes
+        Fields of :class:`LoadModelOptions` overriding ``options``.
 
     Returns
     -------
@@ -322,6 +299,9 @@ def load_model(
     from lvctl.models import linearize
     from lvctl.signoff.vehicle_loops import closed_loops
 
+    o = resolve_options(LoadModelOptions, options, changes, where="load_model")
+    dt_s, slice_s, n_modes, slosh = o.dt_s, o.slice_s, o.n_modes, o.slosh
+    stations_m, frozen_at_s, ideal_sensors = o.stations_m, o.frozen_at_s, o.ideal_sensors
     t = _grid(t_span, dt_s)
     if stations_m is not None:
         vehicle = with_stations(vehicle, stations_m)

@@ -50,7 +50,7 @@ def atmosphere_bspline() -> ca.Function:
     and its derivatives cost a few instructions instead of about 6,600, which makes the
     optimiser's Hessian about ten times cheaper. Altitude is clamped to the grid (the
     B-spline returns zero outside it). Deviation from :func:`lvctl.env.atmosphere.us76`
-    is checked in ``tests/test_ascent_model.py``.
+    is checked in ``tests/unit/test_ascent_model.py``.
 
     Returns
     -------

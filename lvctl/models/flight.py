@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from lvctl.errors import InputError
@@ -129,16 +131,28 @@ def read_trajectory(path) -> TrajectoryTable:
     t = tab["time_s"]
     if np.any(np.diff(t) < 0):
         tab.require_increasing("time_s")
-    tab.require_range("speed_m_s", 0.0, 2.0e4)
-    keep = np.append(np.diff(t) > 1e-9, True) & (tab["speed_m_s"] > 1e-3)
+    # round-off of a solver's output (a speed of -1e-22 at the pad) is clipped, not refused
+    for name in ("speed_m_s", "mach", "q_Pa"):
+        if name in tab:
+            v = np.asarray(tab[name], dtype=float)
+            tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
+    tab.require_range("speed_m_s", -math.inf, 2.0e4)
+    tab.require_range("altitude_m", -500.0, 1.0e6)
+    if "mach" in tab:
+        tab.require_range("mach", -math.inf, 100.0)
+    speed = np.maximum(tab["speed_m_s"], 0.0)
+    keep = np.append(np.diff(t) > 1e-9, True) & (speed > 1e-3)
     if keep.sum() < 2:
         raise InputError(f"{path}: fewer than two moving rows")
 
     def opt(name, scale=1.0):
-        return tab[name][keep] * scale if name in tab else None
+        if name not in tab:
+            return None
+        v = tab[name][keep] * scale
+        return np.maximum(v, 0.0) if name in ("mach", "q_Pa") else v
 
     return TrajectoryTable(
-        t_s=t[keep], altitude_m=tab["altitude_m"][keep], speed_m_s=tab["speed_m_s"][keep],
+        t_s=t[keep], altitude_m=tab["altitude_m"][keep], speed_m_s=speed[keep],
         gamma_rad=opt("gamma_deg", np.pi / 180), mach=opt("mach"), q_Pa=opt("q_Pa"),
         path=str(path),
     )

@@ -22,12 +22,13 @@ import casadi as ca
 import control
 import numpy as np
 
+from lvctl.core.options import resolve_options
 from lvctl.errors import InputError
 from lvctl.models.flex import pack_parameters
 from lvctl.models.linearize import flex_model_for
 from lvctl.models.slices import slice_data
 
-__all__ = ["SimulationResult", "simulate_flex"]
+__all__ = ["FlexSimOptions", "SimulationResult", "simulate_flex"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,6 +51,47 @@ class SimulationResult:
     state_names: tuple[str, ...]
 
 
+@dataclass(frozen=True)
+class FlexSimOptions:
+    """Options of :func:`simulate_flex` (all keyword, all optional).
+
+    Attributes
+    ----------
+    n_modes : int, optional
+        Bending modes kept (default: the vehicle's).
+    slosh : bool
+        Keep the slosh masses.
+    frozen_at_s : float, optional
+        Freeze every coefficient at this flight time (Baron's frozen-coefficient
+        comparison) instead of letting them vary along the trajectory.
+    coefficient_step_s : float
+        Spacing of the slices between which coefficients are interpolated.
+    limits : bool
+        Apply the actuator's position and rate limits.
+    method : {"rk4", "cvodes"}
+        Compiled fixed-step Runge-Kutta (inputs and coefficients linear over a step),
+        or a ``casadi.integrator`` with SUNDIALS CVODES (variable-step BDF, inputs
+        and coefficients held at their step-midpoint values).
+    """
+
+    n_modes: int | None = None
+    slosh: bool = True
+    frozen_at_s: float | None = None
+    coefficient_step_s: float = 1.0
+    limits: bool = True
+    method: str = "rk4"
+
+    def __post_init__(self):
+        if self.method not in ("rk4", "cvodes"):
+            raise InputError(f"simulate_flex: method must be 'rk4' or 'cvodes', got "
+                             f"{self.method!r}")
+        c = self.coefficient_step_s
+        if not (isinstance(c, (int, float)) and np.isfinite(c) and c > 0):
+            raise InputError(f"simulate_flex: coefficient_step_s={c!r} must be finite and > 0")
+        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
+            raise InputError(f"simulate_flex: n_modes={self.n_modes!r} must be an integer >= 0")
+
+
 def simulate_flex(
     vehicle,
     t_s,
@@ -58,12 +100,8 @@ def simulate_flex(
     controller: control.StateSpace | None = None,
     beta_cmd: Callable[[np.ndarray], np.ndarray] | np.ndarray | None = None,
     trajectory=None,
-    n_modes: int | None = None,
-    slosh: bool = True,
-    frozen_at_s: float | None = None,
-    coefficient_step_s: float = 1.0,
-    limits: bool = True,
-    method: str = "rk4",
+    options: FlexSimOptions | None = None,
+    **changes,
 ) -> SimulationResult:
     """Simulate the nonlinear flexible vehicle on a fixed time grid.
 
@@ -83,26 +121,18 @@ def simulate_flex(
         Open-loop command added to the controller's output.
     trajectory : object, optional
         Trajectory for the coefficients (default the vehicle's nominal).
-    n_modes : int, optional
-        Bending modes kept.
-    slosh : bool
-        Keep the slosh masses.
-    frozen_at_s : float, optional
-        Freeze every coefficient at this flight time (Baron's frozen-coefficient
-        comparison) instead of letting them vary along the trajectory.
-    coefficient_step_s : float
-        Spacing of the slices between which coefficients are interpolated.
-    limits : bool
-        Apply the actuator's position and rate limits.
-    method : {"rk4", "cvodes"}
-        Compiled fixed-step Runge-Kutta (inputs and coefficients linear over a step),
-        or a ``casadi.integrator`` with SUNDIALS CVODES (variable-step BDF, inputs
-        and coefficients held at their step-midpoint values).
+    options : FlexSimOptions, optional
+        Modes, slosh, frozen coefficients, coefficient spacing, limits, integrator.
+    **changes
+        Fields of :class:`FlexSimOptions` overriding ``options``.
 
     Returns
     -------
     SimulationResult
     """
+    o = resolve_options(FlexSimOptions, options, changes, where="simulate_flex")
+    n_modes, slosh, frozen_at_s = o.n_modes, o.slosh, o.frozen_at_s
+    coefficient_step_s, limits, method = o.coefficient_step_s, o.limits, o.method
     t = np.asarray(t_s, dtype=float)
     if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0):
         raise InputError("simulate_flex: t_s must be an increasing 1-D grid of >= 2 points")

@@ -22,6 +22,10 @@ __all__ = ["Vehicle", "VehicleState", "SloshState"]
 P_SL_PA = 101325.0  # sea-level pressure of the US Standard Atmosphere 1976
 
 
+#: Longest body accepted, m (the longest launch vehicles are about 120 m).
+MAX_LENGTH_M = 300.0
+
+
 @dataclass(frozen=True)
 class SloshState:
     """One slosh mass at a flight time."""
@@ -170,6 +174,41 @@ class Vehicle:
         names = [ls.name for ls in self.load_stations]
         for n in sorted({n for n in names if names.count(n) > 1}):
             problems.add("load_stations", f"duplicate name {n!r}")
+        self._check_plausible(problems)
+
+    def _check_plausible(self, problems: Problems) -> None:
+        """Physical plausibility: a vehicle that cannot fly is refused, not flown."""
+        L = self.geometry.length_m
+        if L > MAX_LENGTH_M:
+            problems.add("geometry.length_m", f"longer than any launch vehicle "
+                         f"({MAX_LENGTH_M:g} m)", L)
+        if self.structure is not None and self.structure.beam is not None:
+            xb = self.structure.beam.x_m
+            if xb[-1] - xb[0] < 0.5 * L:
+                problems.add("structure.beam.x_m", f"spans {float(xb[-1] - xb[0]):g} m of "
+                             f"a {fmt_value(L)} m body (geometry.length_m): the beam must "
+                             "cover the body", (float(xb[0]), float(xb[-1])))
+        first = self.stages[0]
+        thrust = first.thrust_sl_N if first.thrust_sl_N is not None else first.thrust_vac_N
+        frac = (1.0 if first.throttle is None
+                else float(np.interp(0.0, first.throttle.t_s, first.throttle.fraction)))
+        m0 = float(first.mass.mass_kg[0])
+        tw = thrust * frac / (m0 * G0_M_S2) if m0 > 0 else float("inf")
+        if tw < 1.0:
+            problems.add("stages[0].thrust_sl_N", f"thrust-to-weight at lift-off is "
+                         f"{tw:.3f} (mass {fmt_value(m0)} kg): the vehicle does not lift off",
+                         thrust)
+        for i, st in enumerate(self.stages):
+            t = [float(x) for x in st.mass.t_s]
+            m = [float(x) for x in st.mass.mass_kg]
+            for k in range(len(t) - 1):  # after burnout only jettisons (< 0.5 s) lose mass
+                if t[k] >= st.t_burnout_s - 1e-9 and t[k + 1] - t[k] >= 0.5 and \
+                        m[k] - m[k + 1] > 1e-3 * m[k]:
+                    problems.add(f"stages[{i}].mass.mass_kg[{k + 1}]",
+                                 f"the mass falls from {fmt_value(m[k])} kg at "
+                                 f"{fmt_value(t[k])} s after burnout at "
+                                 f"{fmt_value(float(st.t_burnout_s))} s (t_burnout_s)", m[k + 1])
+                    break
 
     # ------------------------------------------------------------- properties
     @property

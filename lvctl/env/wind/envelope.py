@@ -30,6 +30,7 @@ import numpy as np
 
 from lvctl.data import bundled_folder
 from lvctl.env.wind.profile import WindProfile, uniform_grid
+from lvctl.core.options import resolve_options
 from lvctl.errors import InputError
 from lvctl.io.table import read_table
 
@@ -41,6 +42,7 @@ __all__ = [
     "load_shear_envelope",
     "one_minus_cosine_gust",
     "envelope_profile",
+    "EnvelopeOptions",
     "shear_reversal",
     "MSFC_GUST_AMPLITUDE_M_S",
 ]
@@ -194,26 +196,12 @@ def one_minus_cosine_gust(altitude_m, *, center_m: float, length_m: float, ampli
     return np.where((x >= 0.0) & (x <= 1.0), g, 0.0)
 
 
-def envelope_profile(
-    peak_altitude_m: float,
-    *,
-    speed_envelope: ScalarEnvelope | None = None,
-    shear_envelope: ShearEnvelope | None = None,
-    percentile: float = 95.0,
-    gust: bool = False,
-    gust_amplitude_m_s: float = MSFC_GUST_AMPLITUDE_M_S,
-    gust_length_m: float = 300.0,
-    gust_center_m: float | None = None,
-    bottom_m: float | None = None,
-    top_m: float | None = None,
-    step_m: float = 25.0,
-) -> WindProfile:
-    """Synthetic design profile from a speed envelope and a shear build-up envelope.
+@dataclass(frozen=True)
+class EnvelopeOptions:
+    """Options of :func:`envelope_profile` (all keyword, all optional).
 
-    Parameters
+    Attributes
     ----------
-    peak_altitude_m : float
-        Altitude of the peak (inside the envelope's band).
     speed_envelope : ScalarEnvelope, optional
         Default: the shipped 95 % Cape Kennedy envelope (reconstructed, see its file).
     shear_envelope : ShearEnvelope, optional
@@ -232,6 +220,32 @@ def envelope_profile(
         Band of the output; default the envelope's band.
     step_m : float
         Output grid step.
+    """
+
+    speed_envelope: ScalarEnvelope | None = None
+    shear_envelope: ShearEnvelope | None = None
+    percentile: float = 95.0
+    gust: bool = False
+    gust_amplitude_m_s: float = MSFC_GUST_AMPLITUDE_M_S
+    gust_length_m: float = 300.0
+    gust_center_m: float | None = None
+    bottom_m: float | None = None
+    top_m: float | None = None
+    step_m: float = 25.0
+
+
+def envelope_profile(peak_altitude_m: float, *, options: EnvelopeOptions | None = None,
+                     **changes) -> WindProfile:
+    """Synthetic design profile from a speed envelope and a shear build-up envelope.
+
+    Parameters
+    ----------
+    peak_altitude_m : float
+        Altitude of the peak (inside the envelope's band).
+    options : EnvelopeOptions, optional
+        Envelopes, probability level, gust, band and grid step.
+    **changes
+        Fields of :class:`EnvelopeOptions` overriding ``options``.
 
     Returns
     -------
@@ -242,6 +256,10 @@ def envelope_profile(
     ----------
     Ryan & Scoggins (1966), section I.D, Figs. 5-8; Daniels et al., NASA TM X-53328 (1966).
     """
+    o = resolve_options(EnvelopeOptions, options, changes, where="envelope_profile")
+    speed_envelope, shear_envelope, percentile = o.speed_envelope, o.shear_envelope, o.percentile
+    gust, gust_amplitude_m_s, gust_length_m = o.gust, o.gust_amplitude_m_s, o.gust_length_m
+    gust_center_m, bottom_m, top_m, step_m = o.gust_center_m, o.bottom_m, o.top_m, o.step_m
     env = load_speed_envelope() if speed_envelope is None else speed_envelope
     she = load_shear_envelope() if shear_envelope is None else shear_envelope
     if abs(float(percentile) - env.percentile) > 1e-9:

@@ -9,7 +9,7 @@ import pytest
 
 
 def _study():
-    path = Path(__file__).resolve().parents[1] / "studies" / "wind_profiles.py"
+    path = Path(__file__).resolve().parents[2] / "studies" / "wind_profiles.py"
     spec = importlib.util.spec_from_file_location("wind_profiles_study", path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = mod  # dataclasses look their module up

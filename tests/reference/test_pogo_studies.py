@@ -6,7 +6,7 @@ import numpy as np
 
 from studyload import load_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_h1_pogo_study():

@@ -14,7 +14,7 @@ import ast
 import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PKG = ROOT / "lvctl"
 LEAVES = {"plot", "report", "cli"}
 
@@ -159,24 +159,20 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_codesign.py:lvctl.io": _PENDING + "io.atomic, already loaded by --help",
     "lvctl/cli/cmd_codesign.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_demo.py:lvctl.cli._demo":
-        _HELP + "the demo's 12 modules; tests/test_demo.py patches lvctl.cli._demo.run_demo, "
+        _HELP + "the demo's 12 modules; tests/cli/test_demo.py patches lvctl.cli._demo.run_demo, "
         "which this import reads at call time",
     "lvctl/cli/cmd_filter_design.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_filter_design.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
-    "lvctl/cli/cmd_filter_design.py:lvctl.design.search": _HELP + f"cvxpy, {_CTRL}",
-    "lvctl/cli/cmd_filter_design.py:lvctl.design.templates": _HELP + f"casadi, cvxpy, {_CTRL}",
-    "lvctl/cli/cmd_filter_design.py:lvctl.errors": _LOADED,
+    "lvctl/cli/cmd_filter_design.py:lvctl.design.filter_job":
+        _HELP + "control, scipy and casadi (the filter search)",
     "lvctl/cli/cmd_filter_design.py:lvctl.io": _PENDING + "io.table, already loaded by --help",
-    "lvctl/cli/cmd_filter_design.py:lvctl.signoff.loops": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_filter_design.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_loads.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.env.wind": _HELP + "scipy.stats (env.wind.ensemble)",
-    "lvctl/cli/cmd_loads.py:lvctl.filters": _HELP + _CTRL,
     "lvctl/cli/cmd_loads.py:lvctl.io": _PENDING + "io.table, io.atomic: loaded by --help",
     "lvctl/cli/cmd_loads.py:lvctl.loads": _HELP + "scipy (loads.distributed, loads.statistics)",
     "lvctl/cli/cmd_loads.py:lvctl.plot.loads": _HELP + "matplotlib",
-    "lvctl/cli/cmd_loads.py:lvctl.signoff.vehicle_loops": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_optimise_pitch.py:lvctl.io": _PENDING + "io.table, already loaded by --help",
     "lvctl/cli/cmd_optimise_pitch.py:lvctl.plot.trajectory": _HELP + "matplotlib",
@@ -281,7 +277,7 @@ def _unlisted(found: dict[str, list[str]], listed: dict[str, str]) -> list[str]:
 def test_function_level_imports_are_listed():
     bad = _unlisted(_function_level_keys(sorted(PKG.rglob("*.py"))), FUNCTION_LEVEL_IMPORTS)
     assert not bad, (
-        "lvctl imports inside functions that FUNCTION_LEVEL_IMPORTS (tests/test_layers.py) "
+        "lvctl imports inside functions that FUNCTION_LEVEL_IMPORTS (tests/project/test_layers.py) "
         "does not list: move them to the top of their module, or list them with the reason "
         "(a heavy dependency deferred, a cycle):\n" + "\n".join(bad))
     empty = [k for k, reason in FUNCTION_LEVEL_IMPORTS.items() if not reason.strip()]

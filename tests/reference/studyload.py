@@ -4,7 +4,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
-STUDIES = Path(__file__).resolve().parents[1] / "studies"
+STUDIES = Path(__file__).resolve().parents[2] / "studies"
 
 
 def load_study(name: str):

@@ -8,6 +8,8 @@ exponential and the eigen-solvers), looser only where a discretisation error is 
 with the reason in the assert message.
 """
 
+import sys
+from pathlib import Path
 import dataclasses
 
 import numpy as np
@@ -29,6 +31,7 @@ from lvctl.pogo import (
     representative_model,
 )
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit"))  # shared fixtures
 from test_autopilot_design import SAT, W, Z  # noqa: E402
 
 CLOSED = 1e-9  # closed-form algebra: rounding only

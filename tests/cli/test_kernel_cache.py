@@ -28,7 +28,7 @@ from lvctl.vehicle import load_vehicle
 
 HAVE_CC = shutil.which(os.environ.get("CC", "cc")) is not None
 needs_cc = pytest.mark.skipif(not HAVE_CC, reason="no C compiler: kernels stay in the VM")
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _wind(n, seed=0):

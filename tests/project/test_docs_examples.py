@@ -1,6 +1,6 @@
 """Every python example of docs/*.md runs, in order, as a reader would paste them.
 
-As tests/test_readme_examples.py does for the README: the ```python blocks of one page
+As tests/project/test_readme_examples.py does for the README: the ```python blocks of one page
 run in order in one namespace (a later block uses what an earlier one defined), in a
 temporary working directory (examples write files), with matplotlib's Agg backend.
 A failure names the page, the block number and its line. A block preceded by the
@@ -16,7 +16,7 @@ import pytest
 
 matplotlib.use("Agg")
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 
 SLOW_MARK = "<!-- docs-test: slow -->"
@@ -70,7 +70,7 @@ PAGES = _pages()
 def _run_page(path, tmp_path, monkeypatch, *, include_slow):
     monkeypatch.chdir(tmp_path)                # examples write files (gains.csv, plots)
     # the ascent example solves in CasADi's virtual machine (same optimum, tested in
-    # tests/test_trajectory_kernels.py) instead of compiling the kernels once (10-20 s)
+    # tests/unit/test_trajectory_kernels.py) instead of compiling the kernels once (10-20 s)
     monkeypatch.setenv("LVCTL_COMPILE_KERNELS", "0")
     import matplotlib.pyplot as plt
 

@@ -10,9 +10,10 @@ from matplotlib.figure import Figure
 from lvctl.autopilot import FitOptions, compare_laws, design_gains, design_schedule
 from lvctl.plot.autopilot import plot_schedule, plot_wind_responses
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit"))  # shared fixtures
 from test_autopilot_schedule import ascent  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _study():

@@ -8,7 +8,8 @@ from lvctl.io import read_table
 
 def test_generated_winds_write_tables_and_plots(tmp_path, capsys):
     out = tmp_path / "loads"
-    rc = main(["loads", "saturn_v_class", "--winds", "4", "--seed", "3", "--t-start", "60",
+    rc = main(["loads", "saturn_v_class", "--sleeper-autopilot", "--winds", "4", "--seed", "3",
+               "--t-start", "60",
                "--t-end", "66", "--dt", "0.02", "--chunk-size", "3", "--progress",
                "--out", str(out)])
     assert rc == 0
@@ -34,9 +35,12 @@ def test_folder_of_profiles_and_a_schedule(tmp_path):
     c = rigid_coefficients(v, t_s=np.arange(50.0, 71.0, 2.0))
     design_schedule(c, omega_c=0.75, zeta_c=0.5, law="attitude", fit=None).to_csv(
         tmp_path / "gains.csv")
+    lag = tmp_path / "lag.toml"  # Sleeper's 0.239 Hz lag, now asked for in a filter file
+    lag.write_text('format = "lvctl-filter"\nversion = 1\n[[forward]]\nkind = "low_pass_1"\n'
+                   'corner_hz = 0.239\n')
     rc = main(["loads", "saturn_v_class", "--schedule", str(tmp_path / "gains.csv"),
-               "--winds", str(winds), "--t-start", "60", "--t-end", "64", "--dt", "0.02",
-               "--out", str(tmp_path / "o")])
+               "--filter", str(lag), "--winds", str(winds), "--t-start", "60", "--t-end", "64",
+               "--dt", "0.02", "--out", str(tmp_path / "o")])
     assert rc == 0
     assert len(read_table(tmp_path / "o" / "peaks.csv")["profile"]) == 2
 
@@ -45,7 +49,8 @@ def test_default_window_starts_when_q_builds_up(tmp_path, capsys):
     from lvctl import examples
 
     out = tmp_path / "d"
-    assert main(["loads", "saturn_v_class", "--winds", "2", "--t-end", "40", "--dt", "0.05",
+    assert main(["loads", "saturn_v_class", "--sleeper-autopilot", "--winds", "2", "--t-end",
+                 "40", "--dt", "0.05",
                  "--ramp-s", "2", "--out", str(out)]) == 0
     nom = examples.load("saturn_v_class").nominal
     q = np.asarray(nom.q_Pa)
@@ -55,17 +60,21 @@ def test_default_window_starts_when_q_builds_up(tmp_path, capsys):
 
 def test_bad_inputs_exit_2(tmp_path, capsys):
     base = ["--t-start", "60", "--t-end", "62", "--out", str(tmp_path / "o")]
-    assert main(["loads", "no_such_vehicle", "--winds", "2"] + base) == 2
+    sleeper = ["--sleeper-autopilot"] + base
+    assert main(["loads", "saturn_v_class", "--winds", "2"] + base) == 2
+    assert "give the gain schedule to fly (--schedule" in capsys.readouterr().err, \
+        "no other vehicle's autopilot is flown unasked"
+    assert main(["loads", "no_such_vehicle", "--winds", "2"] + sleeper) == 2
     assert "no such file" in capsys.readouterr().err
-    assert main(["loads", "saturn_v_class", "--winds", "nowhere"] + base) == 2
+    assert main(["loads", "saturn_v_class", "--winds", "nowhere"] + sleeper) == 2
     assert "neither a number" in capsys.readouterr().err
-    assert main(["loads", "saturn_v_class", "--winds", "0"] + base) == 2
-    assert main(["loads", "uniform_beam", "--winds", "2"] + base) == 2
+    assert main(["loads", "saturn_v_class", "--winds", "0"] + sleeper) == 2
+    assert main(["loads", "uniform_beam", "--winds", "2"] + sleeper) == 2
     assert "nominal" in capsys.readouterr().err
     assert main(["loads", "saturn_v_class", "--winds", "2", "--schedule",
                  str(tmp_path / "missing.csv")] + base) == 2
-    assert main(["loads", "saturn_v_class", "--winds", "2", "--t-start", "0.1",
-                 "--out", str(tmp_path / "o")]) == 2
+    assert main(["loads", "saturn_v_class", "--sleeper-autopilot", "--winds", "2",
+                 "--t-start", "0.1", "--out", str(tmp_path / "o")]) == 2
     assert "--t-start 0.1 and --t-end 150.45 s must satisfy 1 <= --t-start" in \
         capsys.readouterr().err, "the option, its value and the range"
     assert not (tmp_path / "o").exists(), "a failed run writes nothing"

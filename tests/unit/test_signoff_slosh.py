@@ -74,7 +74,7 @@ def test_study_prints_sleeper_beside_ours(capsys):
     import importlib.util
     import sys
 
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     spec = importlib.util.spec_from_file_location("saturn_v_slosh_damping",
                                                   root / "studies" / "saturn_v_slosh_damping.py")
     mod = importlib.util.module_from_spec(spec)

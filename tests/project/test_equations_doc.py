@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "equations.md"
 HEADER = ("Eq.", "What", "Implemented by", "Checked by")
 PAPERS = ("Mori (1999)", "Ryan & Scoggins (1966)", "Sleeper (1966)", "Baron (1961)",
@@ -155,11 +155,11 @@ def test_every_checking_test_exists(rows):
 
 def test_every_paper_equation_test_is_cited(rows):
     cited = {ref for r in rows for ref in refs(r.cells[3])}
-    path = ROOT / "tests" / "test_paper_equations.py"
+    path = ROOT / "tests" / "reference" / "test_paper_equations.py"
     tree = ast.parse(path.read_text())
-    own = {f"tests/test_paper_equations.py::{n.name}" for n in tree.body
+    own = {f"tests/reference/test_paper_equations.py::{n.name}" for n in tree.body
            if isinstance(n, ast.FunctionDef) and n.name.startswith("test_")}
-    assert own, "tests/test_paper_equations.py defines no tests"
+    assert own, "tests/reference/test_paper_equations.py defines no tests"
     assert not own - cited, f"not cited in docs/equations.md: {sorted(own - cited)}"
 
 
@@ -170,7 +170,7 @@ GOOD = (
     "| Eq. | What | Implemented by | Checked by |\n"
     "|---|---|---|---|\n"
     "| 26 | bilinear `\\|D\\|` | `lvctl.filters.digital.bilinear` | "
-    "`tests/test_filters_digital.py::test_bilinear_rejects_bad_input` |\n"
+    "`tests/unit/test_filters_digital.py::test_bilinear_rejects_bad_input` |\n"
 )
 
 
@@ -188,12 +188,12 @@ def test_checker_accepts_a_good_row():
         ("lvctl.filters.digital.bilinear", "lvctl.filters.digitl.bilinear", "does not resolve"),
         ("lvctl.filters.digital.bilinear", "numpy.linalg.eig", "does not resolve"),
         ("test_bilinear_rejects_bad_input", "test_bilinear_rejects_bad_inputs", "not a test"),
-        ("tests/test_filters_digital.py", "tests/test_filters_digitl.py", "not a test"),
+        ("tests/unit/test_filters_digital.py", "tests/test_filters_digitl.py", "not a test"),
         ("| 26 |", "|  |", "empty 'Eq.' cell"),
         ("| bilinear `\\|D\\|` |", "| |", "empty 'What' cell"),
         ("`lvctl.filters.digital.bilinear`", "", "empty 'Implemented by' cell"),
         ("`lvctl.filters.digital.bilinear`", "bilinear", "no name in 'Implemented by'"),
-        ("`tests/test_filters_digital.py::test_bilinear_rejects_bad_input`", "",
+        ("`tests/unit/test_filters_digital.py::test_bilinear_rejects_bad_input`", "",
          "empty 'Checked by' cell"),
         ("| 26 |", "| 26 | extra |", "5 cells"),
     ],

@@ -20,7 +20,7 @@ during a long command and check exit code 143 / 130, no traceback and no output
 The cases run in-process (``lvctl.cli.main.main``) so that the whole corpus takes
 seconds; an exception escaping ``main`` is reported as the traceback the real command
 would print. Seeds for the CSV mutations are written once per module by the command
-line; tests/bad_inputs/ holds copies used only when a command fails to write one (then
+line; tests/cli/bad_inputs/ holds copies used only when a command fails to write one (then
 ``test_cli_writes_the_seed_csvs`` fails).
 """
 
@@ -52,7 +52,7 @@ import tomli_w
 
 from lvctl.cli.main import main as cli
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "lvctl" / "examples"
 FEEDS = ROOT / "lvctl" / "pogo" / "data"
 WIND_DATA = ROOT / "lvctl" / "env" / "data"
@@ -502,8 +502,11 @@ def FDES(ctx, *extra, schedule=None, vehicle="saturn_v_class"):
 
 
 def LOADS(ctx, *extra, winds=None, vehicle="saturn_v_class"):
+    # the autopilot must be asked for: the seed schedule (with any --filter), or
+    # --sleeper-autopilot when a case gives its own --schedule
+    ap = [] if "--schedule" in extra else ["--schedule", ctx.seeds.schedule]
     return ["loads", vehicle, "--winds", winds or ctx.seeds.winds_dir, "--out", ctx.d / "L",
-            "--t-start", "60", "--t-end", "62", *extra]
+            "--t-start", "60", "--t-end", "62", *ap, *extra]
 
 
 def POGO(ctx, *extra, vehicle="saturn_v_class", feed=None):
@@ -1343,7 +1346,7 @@ def test_cli_writes_the_seed_csvs(key, seeds):
     getattr(seeds, attr)
     assert key not in seeds.failures, (
         f"the seed CSV was not written by the command line (the corpus used the copy in "
-        f"tests/bad_inputs/): {seeds.failures[key]}")
+        f"tests/cli/bad_inputs/): {seeds.failures[key]}")
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])

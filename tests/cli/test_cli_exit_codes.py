@@ -60,7 +60,7 @@ def test_debug_prints_the_traceback_of_an_internal_error(monkeypatch, capsys):
 
 
 def test_exit_code_table_is_the_readme_table():
-    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     for code in EXIT_CODES.values():
         assert f"| {code} |" in text, f"README exit-code table lacks {code}"
 

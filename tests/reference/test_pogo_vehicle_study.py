@@ -7,7 +7,7 @@ import pytest
 
 from studyload import load_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_saturn_v_pogo_study():

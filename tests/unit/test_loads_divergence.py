@@ -3,6 +3,7 @@
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from lvctl.loads import AMPLIFICATION_LIMIT, divergence
 
@@ -34,3 +35,22 @@ def test_slow_drift_root_is_bounded_not_divergent():
 def test_stable_model_has_no_growing_slice():
     d = divergence(_model([-0.1, -2.0], [10, 10]))
     assert d.slices == () and d.amplification == 1.0 and not d.diverges and d.worst is None
+
+
+def test_the_loads_use_the_signoff_divergence_rule():
+    # one rule: a complex pair with Re s = +1e-3 grows (the old rule's 5e-3 floor hid it);
+    # a real root at +1e-3 is the drift root and does not
+    from types import SimpleNamespace
+
+    from lvctl.loads import divergence
+
+    def block(re, im):
+        return np.array([[re, im], [-im, re]])
+
+    A = np.stack([block(1e-3, 2.0), np.diag([1e-3, -1.0]), block(-0.1, 1.0)])
+    m = SimpleNamespace(A=A, slice_t_s=np.array([10.0, 11.0, 12.0]),
+                        slice_steps=np.array([100, 100, 100]), dt_s=0.01)
+    d = divergence(m)
+    assert [t for t, _ in d.slices] == [10.0], d.slices
+    assert d.slices[0][1] == pytest.approx(1e-3, abs=1e-12)
+    assert d.amplification == pytest.approx(np.exp(1e-3 * 1.0), rel=1e-12)
