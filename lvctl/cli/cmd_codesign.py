@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
         d.schedule.to_csv(outs.path(args.schedule_out))
     r, n_disp = d.result, len(d.filter_file.design["dispersions"].split(", "))
     print(f"{d.vehicle.name}: {r.stable.size} loops ({args.slices} slices {d.t_s[0]:g}-"
-          f"{d.t_s[-1]:g} s x {n_disp} dispersions), {r.n_evaluations} evaluations")
+          f"{d.t_s[-1]:g} s x {n_disp} cases), {r.n_evaluations} evaluations")
     print("  omega_c [rad/s] at " + ", ".join(f"{k:g} s: {w:.3f}" for k, w in
                                                zip(r.knots_t_s, r.omega_c_rad_s, strict=True))
           + f"; zeta_c {', '.join(f'{z:.3f}' for z in np.unique(r.zeta_c))}")

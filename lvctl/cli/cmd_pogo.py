@@ -156,5 +156,7 @@ def run(args: argparse.Namespace) -> int:
             base_meta, modes=",".join(m.name for m in feed.modes),
             resonant_bubble_freq_hz="Mori eq. 40 (-1: tan <= 0)"),
             comment="lvctl pogo: resonant (eq. 40) and critical bubble frequencies")
-    print(f"lvctl pogo: {len(feed.modes)} mode(s) from the {source} analysed, results in {out}")
+    shown = getattr(args, "shown_out", None) or out  # the demo's folder, not its temporary
+    print(f"lvctl pogo: {len(feed.modes)} mode(s) from the {source} analysed, results in "
+          f"{shown}")
     return 0

@@ -104,15 +104,23 @@ def run(args: argparse.Namespace) -> int:
     else:
         station = (args.accelerometer_station_m if args.accelerometer_station_m is not None
                    else vehicle.sensors.accelerometer_m)
-        if law == "attitude":
+        if law in ("attitude", "alpha"):
+            if args.accelerometer_station_m is not None:
+                raise InputError(f"--accelerometer-station-m: law {law!r} uses no "
+                                 "accelerometer")
             station = None  # no accelerometer in the law
         kwargs = {"accelerometer_station_m": station, "blend": args.blend, "b0": args.b0}
         if args.no_fit:
             kwargs["fit"] = None
-        sched = design_schedule(rigid_coefficients(vehicle, traj, t),
-                                omega_c=_target(args.omega_c, args.t_table, "omega-c"),
-                                zeta_c=_target(args.zeta_c, args.t_table, "zeta-c"), law=law,
-                                **kwargs)
+        omega = _target(args.omega_c, args.t_table, "omega-c")
+        zeta = _target(args.zeta_c, args.t_table, "zeta-c")
+        coeffs = rigid_coefficients(vehicle, traj, t)
+        try:
+            sched = design_schedule(coeffs, omega_c=omega, zeta_c=zeta, law=law, **kwargs)
+        except InputError as exc:  # name the options that set the design
+            given = " ".join(f"--{k} {' '.join(f'{x:g}' for x in v)}" for k, v in
+                             (("omega-c", args.omega_c), ("zeta-c", args.zeta_c)))
+            raise InputError(f"--law {law} {given}: {exc}") from None
     out = Path(args.out)
     png = Path(args.plot) if args.plot else out.with_suffix(".png")
     with atomic_outputs() as outs:  # the table and its plot, or neither

@@ -31,6 +31,7 @@ _EXPORTS = {
     "CodesignResult": "codesign_space",
     "CodesignOptions": "options",
     "FilterDesignOptions": "options",
+    "WindowSearchOptions": "options",
     "CodesignProblem": "codesign",
     "CodesignJob": "codesign_job",
     "CodesignDesign": "codesign_job",

@@ -292,6 +292,7 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
     for rnd in range(int(refine_rounds) + 1):
         if polish_evaluations:
             # the objective is a max-min (non-smooth): a derivative-free local search
+            x = np.clip(x, lo, hi)  # a start outside the bounds (e.g. --start) is moved in
             loc = scipy.optimize.minimize(objective, x, method="Nelder-Mead", bounds=bounds,
                                           options={"maxfev": int(polish_evaluations),
                                                    "xatol": 1e-6, "fatol": 1e-7,

@@ -32,6 +32,8 @@ import control
 import numpy as np
 import scipy.optimize
 
+from lvctl.core.options import resolve_options
+from lvctl.design.options import WindowSearchOptions
 from lvctl.errors import InputError
 from lvctl.filters.digital import bilinear, realise
 from lvctl.stability.filtered import closed_loop_stable, filter_response
@@ -306,20 +308,8 @@ def _check(loops: Sequence[FrozenLoop]) -> float | None:
     return None if dt in (0, None) else float(dt)
 
 
-def optimise_filter(
-    loops: Sequence[FrozenLoop],
-    template: FilterTemplate,
-    *,
-    requirements: Requirements | None = None,
-    margin_target: float = 0.2,
-    lag_weight: float = 0.05,
-    prewarp_hz: float | None = None,
-    n_freq: int = 800,
-    n_fine: int = 2000,
-    maxiter: int = 50,
-    popsize: int = 8,
-    seed: int = 0,
-) -> FilterDesign:
+def optimise_filter(loops: Sequence[FrozenLoop], template: FilterTemplate, *,
+                    options: WindowSearchOptions | None = None, **changes) -> FilterDesign:
     """Choose filter parameters that meet the requirements on every loop.
 
     Parameters
@@ -328,21 +318,10 @@ def optimise_filter(
         Time slices times dispersions.
     template : FilterTemplate
         Parametric filter and bounds.
-    requirements : Requirements, optional
-        Margin requirements (default: :class:`Requirements` defaults).
-    margin_target : float
-        Worst normalised slack beyond which the lag at crossover is traded.
-    lag_weight : float
-        Weight of the largest filter phase lag at the rigid crossover (per 90 deg).
-    prewarp_hz : float, optional
-        Prewarp frequency of the digital filter (discrete loops).
-    n_freq : int
-        Grid points (log-spaced: half over the rigid bands, half up to Nyquist).
-    n_fine : int
-        Points of the fine grid (per mode, over the union of its windows) on which
-        each mode's resonance is located once.
-    maxiter, popsize, seed : int
-        Differential-evolution settings.
+    options : WindowSearchOptions, optional
+        Requirements, objective, grids and search budget.
+    **changes
+        Fields of :class:`WindowSearchOptions` overriding ``options``.
 
     Returns
     -------
@@ -352,7 +331,10 @@ def optimise_filter(
     ----------
     Jang et al. (Ares-I bending filter optimisation); Mori (1999), section 5, eq. 26.
     """
-    requirements = Requirements() if requirements is None else requirements
+    o = resolve_options(WindowSearchOptions, options, changes, where="optimise_filter")
+    requirements, margin_target, lag_weight = o.requirements, o.margin_target, o.lag_weight
+    prewarp_hz, n_freq, n_fine = o.prewarp_hz, o.n_freq, o.n_fine
+    maxiter, popsize, seed = o.maxiter, o.popsize, o.seed
     loops = list(loops)
     dt = _check(loops)
     f = _grid(loops, dt, int(n_freq))

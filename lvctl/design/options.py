@@ -20,7 +20,7 @@ from lvctl.errors import InputError
 from lvctl.signoff.dispersions import DEFAULT_DISPERSIONS
 from lvctl.signoff.requirements import Requirements
 
-__all__ = ["CodesignOptions", "FilterDesignOptions"]
+__all__ = ["CodesignOptions", "FilterDesignOptions", "WindowSearchOptions"]
 
 _LAWS = ("attitude", "drift-minimum", "load-relief")
 
@@ -171,3 +171,47 @@ class FilterDesignOptions:
         if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
             raise InputError(f"design_bending_filter: n_modes={self.n_modes!r} must be an "
                              "integer >= 0")
+
+
+@dataclass(frozen=True)
+class WindowSearchOptions:
+    """Options of :func:`lvctl.design.optimise_filter` (all keyword, all optional).
+
+    Attributes
+    ----------
+    requirements : lvctl.signoff.Requirements
+        Margin requirements.
+    margin_target : float
+        Worst normalised slack beyond which the lag at crossover is traded.
+    lag_weight : float
+        Weight of the largest filter phase lag at the rigid crossover (per 90 deg).
+    prewarp_hz : float, optional
+        Prewarp frequency of the digital filter (discrete loops).
+    n_freq : int
+        Grid points (log-spaced: half over the rigid bands, half up to Nyquist).
+    n_fine : int
+        Points of the fine grid (per mode, over the union of its windows) on which
+        each mode's resonance is located once.
+    maxiter, popsize, seed : int
+        Differential-evolution settings.
+    """
+
+    requirements: Requirements = field(default_factory=Requirements)
+    margin_target: float = 0.2
+    lag_weight: float = 0.05
+    prewarp_hz: float | None = None
+    n_freq: int = 800
+    n_fine: int = 2000
+    maxiter: int = 50
+    popsize: int = 8
+    seed: int = 0
+
+    def __post_init__(self):
+        if self.requirements is None:
+            object.__setattr__(self, "requirements", Requirements())
+        for name in ("maxiter", "popsize", "n_freq", "n_fine"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                raise InputError(f"optimise_filter: {name}={v!r} must be an integer >= 1")
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool):
+            raise InputError(f"optimise_filter: seed={self.seed!r} must be an integer")

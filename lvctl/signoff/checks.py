@@ -156,7 +156,15 @@ def check_slice(m, *, t_s: float, mode_names, mode_freq_hz, bending_mask, rigid_
     drift_present = bool(cl.drift_present[0])
     drift = float(cl.drift_root_rad_s[0])
     if not stable:
-        fails.append(f"closed loop unstable ({m.closed_loop_unstable} roots)")
+        s_all = rules.roots_s(m.closed_loop_poles, m.dt)
+        real = s_all[(s_all.real >= 0) & (np.abs(s_all.imag) <= 1e-9 * (1 + np.abs(s_all)))]
+        slow = real[real.real <= max(10 * req.drift_tolerance_rad_s, 1e-2)]
+        if slow.size and slow.size == int(np.sum(s_all.real >= 0)):
+            fails.append(f"closed loop unstable: a real root at {float(slow.real.max()):+.3g} "
+                         f"rad/s, a slow drift outside drift_tolerance_rad_s = "
+                         f"{req.drift_tolerance_rad_s:g}")
+        else:
+            fails.append(f"closed loop unstable ({m.closed_loop_unstable} roots)")
         slacks.append(float(rules.stability_slack(cl)[0]) if not cl.stable[0] else -1.0)
     gms = [(f, g) for f, g in m.gain_margins_db if rules.counted_phase(f, drift_present, req)]
     pms = [(f, p) for f, p in m.phase_margins_deg if rules.counted_gain(f, drift_present, req)]

@@ -132,6 +132,9 @@ def test_codesign_search_and_signoff_agree_near_the_drift_tolerance(shipped):
         meets = np.array([s.meets for s in ref.slices])
         np.testing.assert_array_equal(exact >= 0, meets, "worst_slack >= 0 iff no failure")
         assert ref.slices[k].stable == accepted, (tol, r)
+        if not accepted:
+            assert any("slow drift outside drift_tolerance_rad_s" in f
+                       for f in ref.slices[k].failures), ref.slices[k].failures
         prob = CodesignProblem(v, t, template=tpl, space=space, law="drift-minimum",
                                dispersions=DEFAULT_DISPERSIONS[:1], requirements=req)
         per, stable = prob.evaluate(u)

@@ -45,6 +45,7 @@ class Context:
     out: Path
     fast: bool = False
     products: dict = field(default_factory=dict)
+    final: Path | None = None  #: where ``out`` lands when the demo finishes
 
     def path(self, *parts: str) -> Path:
         """A path in the (temporary) output folder, its parent created."""

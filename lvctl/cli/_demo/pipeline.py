@@ -41,7 +41,7 @@ def run_demo(out: str | Path, *, vehicle: str = "saturn_v_class", fast: bool = F
     results: list[StepResult] = []
     t_all = time.perf_counter()
     with atomic_write_dir(out) as tmp:
-        ctx = Context(vehicle_name=vehicle, out=Path(tmp), fast=fast)
+        ctx = Context(vehicle_name=vehicle, out=Path(tmp), fast=fast, final=Path(out))
         for i, (name, fn) in enumerate(STEPS, start=1):
             t0 = time.perf_counter()
             if progress:

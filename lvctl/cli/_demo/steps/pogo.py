@@ -17,7 +17,8 @@ def pogo(ctx: Context) -> StepResult:
     out = ctx.path("pogo", "x").parent
     args = argparse.Namespace(vehicle=ctx.vehicle_name, feed=None, out=str(out),
                               times=5 if ctx.fast else 9, map_times=4 if ctx.fast else 7,
-                              map_bubbles=5 if ctx.fast else 13, no_plots=False)
+                              map_bubbles=5 if ctx.fast else 13, no_plots=False,
+                              shown_out=str((ctx.final or ctx.out) / "pogo"))
     cmd_pogo.run(args)
     files = sorted(str(p.relative_to(ctx.out)) for p in out.rglob("*") if p.is_file())
     lines, unstable = [], []
