@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, output_folder, real, schedule_covers
+from lvctl.cli._types import count, output_folder, real, schedule_covers, trajectory_fits
 import sys
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -27,6 +27,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("vehicle", help="vehicle file or bundled name")
     p.add_argument("--schedule", required=True, help="gain schedule CSV (lvctl schedule)")
+    p.add_argument("--trajectory",
+                   help="trajectory CSV to sign off along (e.g. from lvctl optimise-pitch; "
+                        "default: the vehicle's [nominal])")
     p.add_argument("--filter", help="filter file (TOML, format lvctl-filter)")
     p.add_argument("--slices", type=count(1, 10_000), default=50,
                    help="number of time slices (default 50)")
@@ -105,9 +108,16 @@ def run(args: argparse.Namespace) -> int:
         print(f"lvctl stability: note: filter {args.filter} was designed for slosh damping "
               f"{zs:g} in every tank; signing off with the vehicle's (pass --slosh-damping "
               f"{zs:g} for the tanks the design needs)", file=sys.stderr)
-    traj = vehicle.nominal
+    if args.trajectory:
+        from lvctl.models import read_trajectory
+
+        traj = read_trajectory(args.trajectory)
+        trajectory_fits(vehicle, traj, args.trajectory)
+    else:
+        traj = vehicle.nominal
     if traj is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")
+        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "
+                         "--trajectory (lvctl optimise-pitch writes one)")
     tt = np.asarray(traj.t_s, dtype=float)
     t0 = args.t_start if args.t_start is not None else max(sched.t_s[0], tt[0])
     t1 = args.t_end if args.t_end is not None else min(sched.t_s[-1], tt[-1])
@@ -130,7 +140,8 @@ def run(args: argparse.Namespace) -> int:
         channel_filters=ff.channel_filters() if ff else None, sample_time_s=T,
         delay_s=args.delay_s, prewarp_hz=ff.prewarp_hz if ff else None, n_modes=args.modes,
         slosh=not args.no_slosh, dispersions=disp,
-        spec=spec, guidance=guid, guidance_q_Pa=args.guidance_q_pa)
+        spec=spec, guidance=guid, guidance_q_Pa=args.guidance_q_pa,
+        trajectory=traj if args.trajectory else None)
     files = write_report(so, args.report, plots=not args.no_plots)
     print(f"{vehicle.name}: {t.size} slices {t0:g}-{t1:g} s, T_c = {T:g} s, "
           f"filter {args.filter or 'none'}")

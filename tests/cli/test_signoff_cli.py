@@ -152,3 +152,46 @@ def test_blended_filter_flies_its_second_gyro_and_blend_errors(files, capsys):
           "--filter", str(blended), "--modes", "1", "--slices", "2", "--no-plots",
           "--no-guidance", "--dispersions", "--blend-error", "0", "--report", str(rep / "b0")])
     assert "case nominal_w-" not in capsys.readouterr().out
+
+
+def test_sign_off_along_an_optimised_trajectory(tmp_path, capsys):
+    # a pitch program written by lvctl optimise-pitch (kept in tests/cli/bad_inputs) is
+    # accepted by schedule and stability instead of the vehicle's [nominal]
+    from pathlib import Path
+
+    from lvctl.io import read_table
+    from lvctl.models import read_trajectory
+
+    pitch = Path(__file__).resolve().parent / "bad_inputs" / "saturn_v_class_trajectory.csv"
+    gains = tmp_path / "g.csv"
+    assert main(["schedule", "saturn_v_class", "--trajectory", str(pitch), "--slices", "20",
+                 "--t-start", "5", "--out", str(gains)]) == 0
+    rc = main(["stability", "saturn_v_class", "--schedule", str(gains), "--trajectory",
+               str(pitch), "--slices", "3", "--t-start", "40", "--t-end", "90", "--no-plots",
+               "--no-guidance", "--report", str(tmp_path / "r")])
+    assert rc in (0, 1), capsys.readouterr().err
+    tab = read_table(next((tmp_path / "r").glob("*margins*.csv")))
+    assert list(tab.columns["time_s"]) == [40.0, 65.0, 90.0]
+    # the slices fly the pitch program, not the nominal: the library's sign-off along
+    # the same trajectory gives the table's margins, the nominal's others
+    import numpy as np
+
+    from lvctl import examples
+    from lvctl.autopilot import GainSchedule
+    from lvctl.signoff import vehicle_signoff
+
+    v, g, t = examples.load("saturn_v_class"), GainSchedule.from_csv(gains), [40.0, 65.0, 90.0]
+    along = vehicle_signoff(v, g, t, trajectory=read_trajectory(pitch), guidance=None)
+    nominal = vehicle_signoff(v, g, t, guidance=None)
+    pm = [s.min_pm_deg for s in along.nominal.slices]
+    np.testing.assert_allclose(tab.columns["min_pm_deg"], np.minimum(pm, 999.0), rtol=1e-12,
+                               err_msg="the CLI signed off along the given trajectory")
+    assert [s.min_pm_deg for s in nominal.nominal.slices] != pm
+    bad = tmp_path / "long.csv"
+    text = pitch.read_text().splitlines()
+    last = text[-1].split(",")
+    last[0] = "1500"
+    bad.write_text("\n".join(text + [",".join(last)]) + "\n")
+    assert main(["stability", "saturn_v_class", "--schedule", str(gains), "--trajectory",
+                 str(bad), "--report", str(tmp_path / "r2")]) == 2
+    assert "beyond the powered flight of saturn_v_class" in capsys.readouterr().err

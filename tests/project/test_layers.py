@@ -192,6 +192,7 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_schedule.py:lvctl.models": _HELP + "models.flight (read_trajectory)",
     "lvctl/cli/cmd_schedule.py:lvctl.plot.autopilot": _HELP + f"matplotlib, cvxpy, {_CTRL}",
     "lvctl/cli/cmd_schedule.py:lvctl.vehicle": _LOADED,
+    "lvctl/cli/cmd_stability.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
     "lvctl/cli/cmd_stability.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_stability.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_stability.py:lvctl.design.templates": _HELP + f"casadi, cvxpy, {_CTRL}",
