@@ -27,7 +27,15 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import SEED, count, output_folder, real, schedule_covers, time_window
+from lvctl.cli._types import (
+    SEED,
+    count,
+    output_folder,
+    real,
+    schedule_covers,
+    time_window,
+    trajectory_fits,
+)
 import sys
 from pathlib import Path
 
@@ -56,6 +64,9 @@ def register(subparsers) -> None:
                    help="folder of wind profile CSVs, or a number N of generated profiles")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--schedule", type=Path, help="gain schedule CSV (GainSchedule.to_csv)")
+    p.add_argument("--trajectory", type=Path,
+                   help="trajectory CSV to fly (e.g. from lvctl optimise-pitch; default: the "
+                        "vehicle's [nominal])")
     p.add_argument("--sleeper-autopilot", action="store_true",
                    help="fly Sleeper's (1966) Saturn V gains and 0.239 Hz lag filter instead "
                         "of a --schedule")
@@ -124,8 +135,19 @@ def run(args: argparse.Namespace) -> int:
 
     output_folder(args.out, "--out")
     vehicle = load_vehicle(args.vehicle)
-    if vehicle.nominal is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no [nominal] trajectory to fly")
+    if args.trajectory is not None:
+        from lvctl.models import read_trajectory
+
+        traj = read_trajectory(args.trajectory)
+        trajectory_fits(vehicle, traj, args.trajectory)
+        if traj.q_Pa is None and args.t_start is None:
+            raise InputError(f"{args.trajectory}: no q_Pa column to start the window at 10 % "
+                             "of maximum q: add it or give --t-start")
+    else:
+        traj = vehicle.nominal
+    if traj is None:
+        raise InputError(f"vehicle {vehicle.name!r} has no [nominal] trajectory to fly: give "
+                         "--trajectory (lvctl optimise-pitch writes one)")
     if (args.schedule is None) == (not args.sleeper_autopilot):
         raise InputError("give the gain schedule to fly (--schedule CSV, written by lvctl "
                          "schedule or lvctl codesign) or --sleeper-autopilot (Sleeper's "
@@ -149,13 +171,14 @@ def run(args: argparse.Namespace) -> int:
         filters = ffile.filter_set()
         vehicle = ffile.flown_on(vehicle)  # the design's rate-gyro blend, if any
     ens = _winds(args)
-    if vehicle.nominal is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory ([nominal])")
-    t_nom = np.asarray(vehicle.nominal.t_s, dtype=float)
-    q = np.asarray(vehicle.nominal.q_Pa, dtype=float)
-    t0, t1 = time_window(args, float(t_nom[0]), float(t_nom[-1]),
-                         start=float(t_nom[np.argmax(q >= 0.1 * q.max())]),
-                         what=f"the nominal trajectory of {vehicle.name}")
+    t_nom = np.asarray(traj.t_s, dtype=float)
+    start = None
+    if traj.q_Pa is not None:
+        q = np.asarray(traj.q_Pa, dtype=float)
+        start = float(t_nom[np.argmax(q >= 0.1 * q.max())])
+    t0, t1 = time_window(args, float(t_nom[0]), float(t_nom[-1]), start=start,
+                         what=f"the trajectory {args.trajectory}" if args.trajectory
+                         else f"the nominal trajectory of {vehicle.name}")
     if args.schedule is not None:
         schedule_covers(gains, t0, t1, args.schedule)
     n = int(np.floor((t1 - t0) / args.dt + 1e-9))
@@ -163,6 +186,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "
                          f"{n} steps (need 1 to 10000000)")
     model = load_model(vehicle, gains=gains, filters=filters, t_span=(t0, t0 + n * args.dt),
+                       trajectory=traj if args.trajectory is not None else None,
                        dt_s=args.dt, n_modes=args.n_modes)
     div = divergence(model)
     if div.slices and not div.diverges:

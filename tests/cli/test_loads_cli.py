@@ -148,3 +148,50 @@ def test_filter_files_rate_blend_is_flown(tmp_path, capsys):
               *common, "--out", str(tmp_path / "plain")])
     assert rc == 1 and "unstable" in capsys.readouterr().err, "without the blend it diverges"
     assert not (tmp_path / "plain").exists(), "nothing written"
+
+
+def test_loads_fly_the_given_trajectory(tmp_path):
+    # --trajectory (a pitch program written by lvctl optimise-pitch) replaces [nominal];
+    # the peaks are those of the library's model built on that trajectory
+    from pathlib import Path
+
+    from lvctl import examples
+    from lvctl.autopilot import GainSchedule
+    from lvctl.env.wind import example_ensemble, read_ensemble_dir, write_profile
+    from lvctl.loads import load_model, simulate_ensemble
+    from lvctl.models import read_trajectory
+    from lvctl.signoff.vehicle_loops import FilterSet
+    from lvctl.filters import low_pass_1
+
+    pitch = Path(__file__).resolve().parent / "bad_inputs" / "saturn_v_class_trajectory.csv"
+    from lvctl.autopilot import design_schedule, rigid_coefficients
+
+    gains = tmp_path / "gains.csv"
+    c = rigid_coefficients(examples.load("saturn_v_class"), read_trajectory(pitch),
+                           t_s=np.arange(50.0, 71.0, 2.0))
+    design_schedule(c, omega_c=0.75, zeta_c=0.5, law="attitude", fit=None).to_csv(gains)
+    winds = tmp_path / "winds"
+    winds.mkdir()
+    ens = example_ensemble()
+    for i in range(2):
+        write_profile(winds / f"w{i}.csv", ens.profile(i))
+    lag = tmp_path / "lag.toml"
+    lag.write_text('format = "lvctl-filter"\nversion = 1\n[[forward]]\nkind = "low_pass_1"\n'
+                   'corner_hz = 0.239\n')
+    argv = ["loads", "saturn_v_class", "--schedule", str(gains), "--filter", str(lag),
+            "--winds", str(winds), "--t-start", "60", "--t-end", "64", "--dt", "0.02",
+            "--ramp-s", "1"]
+    assert main(argv + ["--trajectory", str(pitch), "--out", str(tmp_path / "p")]) == 0
+    v = examples.load("saturn_v_class")
+    model = load_model(v, gains=GainSchedule.from_csv(gains), t_span=(60.0, 64.0), dt_s=0.02,
+                       filters=FilterSet(forward=low_pass_1(corner_hz=0.239)),
+                       trajectory=read_trajectory(pitch))
+    w = read_ensemble_dir(winds)
+    res = simulate_ensemble(model, model.alpha_w(w, ramp_s=1.0))
+    got = read_table(tmp_path / "p" / "peaks.csv")
+    i = res.output_names.index("M_sta120")
+    np.testing.assert_allclose(got["peak_M_sta120_Nm"], res.peak[:, i], rtol=1e-9,
+                               err_msg="the CLI flew the given trajectory")
+    assert main(argv + ["--out", str(tmp_path / "n")]) == 0
+    nom = read_table(tmp_path / "n" / "peaks.csv")["peak_M_sta120_Nm"]
+    assert not np.allclose(nom, got["peak_M_sta120_Nm"], rtol=1e-3), "the nominal differs"

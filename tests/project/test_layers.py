@@ -167,6 +167,7 @@ FUNCTION_LEVEL_IMPORTS = {
         _HELP + "control, scipy and casadi (the filter search)",
     "lvctl/cli/cmd_filter_design.py:lvctl.io": _PENDING + "io.table, already loaded by --help",
     "lvctl/cli/cmd_filter_design.py:lvctl.vehicle": _LOADED,
+    "lvctl/cli/cmd_loads.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
     "lvctl/cli/cmd_loads.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.env.wind": _HELP + "scipy.stats (env.wind.ensemble)",
