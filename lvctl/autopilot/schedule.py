@@ -140,6 +140,24 @@ class GainSchedule:
         finite = np.isfinite(self.omega_c_rad_s) & np.isfinite(self.zeta_c)
         return bool(np.all(finite))
 
+    def require_covers(self, t0: float, t1: float, where) -> None:
+        """Raise :class:`InputError` unless the schedule has two rows and covers ``[t0, t1]``.
+
+        Parameters
+        ----------
+        t0, t1 : float
+            First and last slice asked for, s.
+        where : str or path-like
+            The schedule's file (named in the message).
+        """
+        ts = [float(x) for x in self.t_s]
+        if len(ts) < 2:
+            raise InputError(f"{where}: a gain schedule needs at least 2 rows, got {len(ts)}")
+        tol = 1e-9 * max(1.0, abs(ts[-1]))
+        if t0 < ts[0] - tol or t1 > ts[-1] + tol:
+            raise InputError(f"{where}: the gain schedule covers {ts[0]:g}-{ts[-1]:g} s, not "
+                             f"the slices asked for, {t0:g}-{t1:g} s (--t-start / --t-end)")
+
     def deviations(self) -> dict[str, float]:
         """Return the largest deviations of the achieved roots from the targets.
 

@@ -71,17 +71,6 @@ def time_window(args, t_first: float, t_last: float, *, start: float | None = No
     return float(t0), float(t1)
 
 
-def schedule_covers(sched, t0: float, t1: float, path) -> None:
-    """The gain schedule ``path`` has at least two rows and covers ``[t0, t1]``."""
-    ts = [float(x) for x in sched.t_s]
-    if len(ts) < 2:
-        raise InputError(f"{path}: a gain schedule needs at least 2 rows, got {len(ts)}")
-    tol = 1e-9 * max(1.0, abs(ts[-1]))
-    if t0 < ts[0] - tol or t1 > ts[-1] + tol:
-        raise InputError(f"{path}: the gain schedule covers {ts[0]:g}-{ts[-1]:g} s, not the "
-                         f"slices asked for, {t0:g}-{t1:g} s (--t-start / --t-end)")
-
-
 def trajectory_fits(vehicle, traj, path) -> None:
     """The trajectory ``path`` lies within the vehicle's powered flight."""
     t_end = max(float(st.t_burnout_s) for st in vehicle.stages)

@@ -32,7 +32,6 @@ from lvctl.cli._types import (
     count,
     output_folder,
     real,
-    schedule_covers,
     time_window,
     trajectory_fits,
 )
@@ -180,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
                          what=f"the trajectory {args.trajectory}" if args.trajectory
                          else f"the nominal trajectory of {vehicle.name}")
     if args.schedule is not None:
-        schedule_covers(gains, t0, t1, args.schedule)
+        gains.require_covers(t0, t1, args.schedule)
     n = int(np.floor((t1 - t0) / args.dt + 1e-9))
     if n < 1 or n > 10_000_000:
         raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, output_folder, real, schedule_covers, trajectory_fits
+from lvctl.cli._types import count, output_folder, real, trajectory_fits
 import sys
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -124,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     if args.slices < 1 or not t1 >= t0 or t0 < tt[0] or t1 > tt[-1]:
         raise InputError(f"need --slices >= 1 and {tt[0]:g} <= --t-start <= --t-end <= "
                          f"{tt[-1]:g} s (got {args.slices}, {t0}, {t1})")
-    schedule_covers(sched, t0, t1, args.schedule)
+    sched.require_covers(t0, t1, args.schedule)
     t = np.linspace(t0, t1, args.slices) if args.slices > 1 else np.array([t0])
     spec = SignoffSpec(requirements=requirements_from_args(args))
     wg = args.guidance_omega_rad_s

@@ -12,11 +12,12 @@ convenience, any of its fields as keywords that override it::
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any, TypeVar
 
 from lvctl.errors import InputError
 
-__all__ = ["resolve_options"]
+__all__ = ["resolve_options", "require_int", "require_real"]
 
 T = TypeVar("T")
 
@@ -57,3 +58,21 @@ def resolve_options(cls: type[T], options: T | None, changes: dict[str, Any], *,
                              f"{names}")
         options = dataclasses.replace(options, **changes)
     return options
+
+
+def require_int(where: str, name: str, value, lo: int | None = None) -> None:
+    """Raise :class:`InputError` unless ``value`` is an integer (not a bool) ``>= lo``."""
+    if not isinstance(value, int) or isinstance(value, bool) or (lo is not None and value < lo):
+        raise InputError(f"{where}: {name}={value!r} must be an integer"
+                         + ("" if lo is None else f" >= {lo}"))
+
+
+def require_real(where: str, name: str, value, *, lo: float | None = None,
+                 strict: bool = False) -> None:
+    """Raise :class:`InputError` unless ``value`` is a finite number (``>`` or ``>= lo``)."""
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if ok and lo is not None:
+        ok = value > lo if strict else value >= lo
+    if not ok:
+        raise InputError(f"{where}: {name}={value!r} must be finite"
+                         + ("" if lo is None else f" and {'>' if strict else '>='} {lo:g}"))

@@ -14,7 +14,7 @@ import sys
 import tomllib
 from pathlib import Path
 
-__all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_toml", "toml_problems"]
+__all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_text", "read_toml", "toml_problems"]
 
 #: Deepest nesting of tables and arrays accepted (lvctl's formats need 4).
 MAX_DEPTH = 16
@@ -55,19 +55,13 @@ def toml_problems(data, *, max_depth: int = MAX_DEPTH) -> list[str]:
     return sorted(out)
 
 
-def read_toml(path: str | os.PathLike, *, what: str = "file") -> tuple[dict | None, list[str]]:
-    """Read a TOML file; return ``(data, problems)`` with ``data`` None on a problem.
+def read_text(path: str | os.PathLike, *, what: str = "file") -> tuple[str | None, list[str]]:
+    """Read a UTF-8 text file; return ``(text, problems)`` with ``text`` None on a problem.
 
-    Parameters
-    ----------
-    path : path-like
-    what : str
-        What the file is (for messages, e.g. ``"filter file"``).
-
-    Returns
-    -------
-    (dict or None, list of str)
-        Problems do not repeat the path; the caller's error class adds it.
+    Shared by every reader of lvctl's input files (TOML here, CSV in
+    :func:`lvctl.io.read_table`): a folder, a missing or unreadable file, a file larger
+    than :data:`MAX_FILE_BYTES`, a byte-order mark and bytes that are not UTF-8 are each
+    one problem, which does not repeat the path.
     """
     p = Path(path)
     try:
@@ -84,9 +78,28 @@ def read_toml(path: str | os.PathLike, *, what: str = "file") -> tuple[dict | No
     if raw.startswith(b"\xef\xbb\xbf"):
         return None, ["starts with a byte-order mark (save it as UTF-8 without BOM)"]
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8"), []
     except UnicodeDecodeError as exc:
         return None, [f"not a text file (byte {exc.start} is not UTF-8)"]
+
+
+def read_toml(path: str | os.PathLike, *, what: str = "file") -> tuple[dict | None, list[str]]:
+    """Read a TOML file; return ``(data, problems)`` with ``data`` None on a problem.
+
+    Parameters
+    ----------
+    path : path-like
+    what : str
+        What the file is (for messages, e.g. ``"filter file"``).
+
+    Returns
+    -------
+    (dict or None, list of str)
+        Problems do not repeat the path; the caller's error class adds it.
+    """
+    text, problems = read_text(path, what=what)
+    if problems:
+        return None, problems
     if not text.strip():
         return None, [f"empty {what}"]
     try:

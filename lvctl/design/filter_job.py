@@ -14,12 +14,10 @@ Jang et al. (Ares-I bending-filter optimisation over slices and dispersions); Mo
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from lvctl.core.options import resolve_options
 from lvctl.design.filter_file import FilterFile, FilterSection
 from lvctl.design.search import search_filter
 from lvctl.design.templates import (
@@ -29,6 +27,7 @@ from lvctl.design.templates import (
     saturn_sections,
     saturn_template,
 )
+from lvctl.core.options import require_int, require_real, resolve_options
 from lvctl.errors import InputError
 from lvctl.signoff.loops import sampled_loops
 from lvctl.signoff.requirements import Requirements
@@ -84,11 +83,8 @@ class FilterJob:
         if self.method not in ("signoff", "windows"):
             raise InputError(f"filter-design: method={self.method!r} is not 'signoff' or "
                              "'windows'")
-        if not isinstance(self.slices, int) or self.slices < 2:
-            raise InputError(f"filter-design: slices={self.slices!r} must be an integer >= 2")
-        t = self.sample_time_s
-        if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
-            raise InputError(f"filter-design: sample_time_s={t!r} must be finite and > 0")
+        require_int("filter-design", "slices", self.slices, 2)
+        require_real("filter-design", "sample_time_s", self.sample_time_s, lo=0.0, strict=True)
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,18 +153,13 @@ def filter_design_vehicle(vehicle, schedule, *, job: FilterJob | None = None,
     if traj is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")
     ts = np.asarray(schedule.t_s, dtype=float)
-    if ts.size < 2:
-        raise InputError(f"{schedule_name or 'schedule'}: a gain schedule needs at least 2 "
-                         f"rows, got {ts.size}")
     tt = np.asarray(traj.t_s, dtype=float)
     t0 = job.t_start_s if job.t_start_s is not None else max(float(ts[0]), float(tt[0]))
     t1 = job.t_end_s if job.t_end_s is not None else min(float(ts[-1]), float(tt[-1]))
     if not (tt[0] <= t0 < t1 <= tt[-1]):
         raise InputError(f"--t-start {t0:g} and --t-end {t1:g} s must satisfy {tt[0]:g} <= "
                          f"--t-start < --t-end <= {tt[-1]:g} s (the trajectory)")
-    if t0 < ts[0] - 1e-9 or t1 > ts[-1] + 1e-9:
-        raise InputError(f"{schedule_name or 'schedule'}: the gain schedule covers "
-                         f"{ts[0]:g}-{ts[-1]:g} s, not the slices asked for, {t0:g}-{t1:g} s")
+    schedule.require_covers(t0, t1, schedule_name or "schedule")
     t = np.linspace(t0, t1, job.slices)
     chan_sec, chan = {}, {}
     if job.accelerometer_filter_hz:

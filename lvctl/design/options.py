@@ -12,10 +12,10 @@ optimisation over slices and dispersions).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from lvctl.core.options import require_int, require_real
 from lvctl.errors import InputError
 from lvctl.signoff.dispersions import DEFAULT_DISPERSIONS
 from lvctl.signoff.requirements import Requirements
@@ -25,16 +25,11 @@ __all__ = ["CodesignOptions", "FilterDesignOptions", "WindowSearchOptions"]
 _LAWS = ("attitude", "drift-minimum", "load-relief")
 
 
-def _check_budget(where: str, opts) -> None:
+def _check_search(where: str, opts) -> None:
+    """Differential-evolution budget and requirements, shared by every search's options."""
     for name in ("maxiter", "popsize"):
-        v = getattr(opts, name)
-        if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-            raise InputError(f"{where}: {name}={v!r} must be an integer >= 1")
-    if not isinstance(opts.seed, int) or isinstance(opts.seed, bool):
-        raise InputError(f"{where}: seed={opts.seed!r} must be an integer")
-    t = opts.sample_time_s
-    if not (isinstance(t, (int, float)) and math.isfinite(t) and t > 0):
-        raise InputError(f"{where}: sample_time_s={t!r} must be finite and > 0")
+        require_int(where, name, getattr(opts, name), 1)
+    require_int(where, "seed", opts.seed)
     if not isinstance(opts.requirements, Requirements):
         raise InputError(f"{where}: requirements={opts.requirements!r} is not a "
                          "lvctl.signoff.Requirements")
@@ -107,25 +102,19 @@ class CodesignOptions:
         if self.dispersions is None:
             object.__setattr__(self, "dispersions", DEFAULT_DISPERSIONS)
         object.__setattr__(self, "dispersions", tuple(self.dispersions))
-        _check_budget("codesign", self)
+        _check_search("codesign", self)
+        require_real("codesign", "sample_time_s", self.sample_time_s, lo=0.0, strict=True)
         if self.law not in _LAWS:
             raise InputError(f"codesign: law={self.law!r} is not one of {_LAWS}")
         if not self.dispersions:
             raise InputError("codesign: dispersions is empty")
-        for name in ("n_freq", "polish_evaluations", "refine_rounds", "add_per_round"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < (16 if name == "n_freq"
-                                                                     else 0):
-                raise InputError(f"codesign: {name}={v!r} must be an integer >= "
-                                 f"{16 if name == 'n_freq' else 0}")
-        if self.design_slices is not None and (not isinstance(self.design_slices, int)
-                                               or self.design_slices < 1):
-            raise InputError(f"codesign: design_slices={self.design_slices!r} must be an "
-                             "integer >= 1")
+        require_int("codesign", "n_freq", self.n_freq, 16)
+        for name in ("polish_evaluations", "refine_rounds", "add_per_round"):
+            require_int("codesign", name, getattr(self, name), 0)
+        if self.design_slices is not None:
+            require_int("codesign", "design_slices", self.design_slices, 1)
         for name in ("margin_target", "lag_weight"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise InputError(f"codesign: {name}={v!r} must be finite and >= 0")
+            require_real("codesign", name, getattr(self, name), lo=0.0)
 
 
 @dataclass(frozen=True)
@@ -161,16 +150,15 @@ class FilterDesignOptions:
         if self.requirements is None:
             object.__setattr__(self, "requirements", Requirements())
         object.__setattr__(self, "dispersions", tuple(self.dispersions))
-        _check_budget("design_bending_filter", self)
+        _check_search("design_bending_filter", self)
+        require_real("design_bending_filter", "sample_time_s", self.sample_time_s, lo=0.0,
+                     strict=True)
         if not self.dispersions:
             raise InputError("design_bending_filter: dispersions is empty")
         for name in ("delay_s", "rigid_band_hz"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise InputError(f"design_bending_filter: {name}={v!r} must be finite and >= 0")
-        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
-            raise InputError(f"design_bending_filter: n_modes={self.n_modes!r} must be an "
-                             "integer >= 0")
+            require_real("design_bending_filter", name, getattr(self, name), lo=0.0)
+        if self.n_modes is not None:
+            require_int("design_bending_filter", "n_modes", self.n_modes, 0)
 
 
 @dataclass(frozen=True)
@@ -209,9 +197,6 @@ class WindowSearchOptions:
     def __post_init__(self):
         if self.requirements is None:
             object.__setattr__(self, "requirements", Requirements())
-        for name in ("maxiter", "popsize", "n_freq", "n_fine"):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise InputError(f"optimise_filter: {name}={v!r} must be an integer >= 1")
-        if not isinstance(self.seed, int) or isinstance(self.seed, bool):
-            raise InputError(f"optimise_filter: seed={self.seed!r} must be an integer")
+        _check_search("optimise_filter", self)
+        for name in ("n_freq", "n_fine"):
+            require_int("optimise_filter", name, getattr(self, name), 1)

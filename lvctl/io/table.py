@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lvctl.core.toml import read_text
 from lvctl.errors import InputError
 from lvctl.io.atomic import atomic_write
 
@@ -125,20 +126,9 @@ def read_table(
     """
     p = Path(path)
     name = str(p)
-    try:
-        if p.is_dir():
-            raise InputError(f"{name}: is a folder, not a table")
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError(f"{name}: no such file") from None
-    except OSError as exc:
-        raise InputError(f"{name}: cannot read ({exc.strerror or exc})") from None
-    if raw.startswith(b"\xef\xbb\xbf"):
-        raise InputError(f"{name}: starts with a byte-order mark (save it as UTF-8 without BOM)")
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{name}: not a text file (byte {exc.start} is not UTF-8)") from None
+    text, problems = read_text(p, what="table")
+    if problems:
+        raise InputError(f"{name}: {problems[0]}")
     meta: dict[str, str] = {}
     header: list[str] | None = None
     rows: list[list[str]] = []

@@ -8,10 +8,9 @@ Baron (1961), appendix (analog model with ideal rigid-body sensors).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-from lvctl.errors import InputError
+from lvctl.core.options import require_int, require_real
 
 __all__ = ["LoadModelOptions"]
 
@@ -50,10 +49,8 @@ class LoadModelOptions:
 
     def __post_init__(self):
         for name in ("dt_s", "slice_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(f"load_model: {name}={v!r} must be finite and > 0")
-        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
-            raise InputError(f"load_model: n_modes={self.n_modes!r} must be an integer >= 0")
-        if self.frozen_at_s is not None and not math.isfinite(self.frozen_at_s):
-            raise InputError(f"load_model: frozen_at_s={self.frozen_at_s!r} must be finite")
+            require_real("load_model", name, getattr(self, name), lo=0.0, strict=True)
+        if self.n_modes is not None:
+            require_int("load_model", "n_modes", self.n_modes, 0)
+        if self.frozen_at_s is not None:
+            require_real("load_model", "frozen_at_s", self.frozen_at_s)

@@ -22,7 +22,7 @@ import casadi as ca
 import control
 import numpy as np
 
-from lvctl.core.options import resolve_options
+from lvctl.core.options import require_int, require_real, resolve_options
 from lvctl.errors import InputError
 from lvctl.models.flex import pack_parameters
 from lvctl.models.linearize import flex_model_for
@@ -85,11 +85,10 @@ class FlexSimOptions:
         if self.method not in ("rk4", "cvodes"):
             raise InputError(f"simulate_flex: method must be 'rk4' or 'cvodes', got "
                              f"{self.method!r}")
-        c = self.coefficient_step_s
-        if not (isinstance(c, (int, float)) and np.isfinite(c) and c > 0):
-            raise InputError(f"simulate_flex: coefficient_step_s={c!r} must be finite and > 0")
-        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
-            raise InputError(f"simulate_flex: n_modes={self.n_modes!r} must be an integer >= 0")
+        require_real("simulate_flex", "coefficient_step_s", self.coefficient_step_s, lo=0.0,
+                     strict=True)
+        if self.n_modes is not None:
+            require_int("simulate_flex", "n_modes", self.n_modes, 0)
 
 
 def simulate_flex(

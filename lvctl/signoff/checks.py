@@ -157,7 +157,7 @@ def check_slice(m, *, t_s: float, mode_names, mode_freq_hz, bending_mask, rigid_
     drift = float(cl.drift_root_rad_s[0])
     if not stable:
         s_all = rules.roots_s(m.closed_loop_poles, m.dt)
-        real = s_all[(s_all.real >= 0) & (np.abs(s_all.imag) <= 1e-9 * (1 + np.abs(s_all)))]
+        real = s_all[(s_all.real >= 0) & rules.real_mask(s_all)]
         slow = real[real.real <= max(10 * req.drift_tolerance_rad_s, 1e-2)]
         if slow.size and slow.size == int(np.sum(s_all.real >= 0)):
             fails.append(f"closed loop unstable: a real root at {float(slow.real.max()):+.3g} "

@@ -8,10 +8,10 @@ loop after the atmosphere).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from lvctl.core.options import require_int, require_real
 from lvctl.errors import InputError
 from lvctl.signoff.checks import SignoffSpec
 from lvctl.signoff.guidance import DriftGuidance
@@ -59,19 +59,14 @@ class SignoffOptions:
         if self.spec is None:
             object.__setattr__(self, "spec", SignoffSpec())
         object.__setattr__(self, "dispersions", tuple(self.dispersions or ()))
-        for name, lo in (("sample_time_s", None), ("delay_s", 0.0), ("guidance_q_Pa", 0.0)):
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and math.isfinite(v) and (v > 0 if lo is None
-                                                                       else v >= lo)
-            if not ok:
-                raise InputError(f"vehicle_signoff: {name}={v!r} must be finite and "
-                                 f"{'> 0' if lo is None else '>= 0'}")
-        if self.prewarp_hz is not None and not (math.isfinite(self.prewarp_hz)
-                                                and self.prewarp_hz > 0):
-            raise InputError(f"vehicle_signoff: prewarp_hz={self.prewarp_hz!r} must be > 0")
-        if self.n_modes is not None and (not isinstance(self.n_modes, int) or self.n_modes < 0):
-            raise InputError(f"vehicle_signoff: n_modes={self.n_modes!r} must be an integer "
-                             ">= 0")
+        require_real("vehicle_signoff", "sample_time_s", self.sample_time_s, lo=0.0,
+                     strict=True)
+        for name in ("delay_s", "guidance_q_Pa"):
+            require_real("vehicle_signoff", name, getattr(self, name), lo=0.0)
+        if self.prewarp_hz is not None:
+            require_real("vehicle_signoff", "prewarp_hz", self.prewarp_hz, lo=0.0, strict=True)
+        if self.n_modes is not None:
+            require_int("vehicle_signoff", "n_modes", self.n_modes, 0)
         if not isinstance(self.spec, SignoffSpec):
             raise InputError(f"vehicle_signoff: spec={self.spec!r} is not a SignoffSpec")
         if self.guidance is not None and not isinstance(self.guidance, DriftGuidance):

@@ -42,7 +42,8 @@ import numpy as np
 
 from lvctl.signoff.requirements import Requirements
 
-__all__ = ["ClosedLoopCheck", "closed_loop", "drift_mask", "roots_s", "stability_slack",
+__all__ = ["ClosedLoopCheck", "closed_loop", "drift_mask", "real_mask", "roots_s",
+           "stability_slack",
            "counted_gain", "counted_phase", "gm_slack", "pm_slack", "mode_slack",
            "delay_slack", "disk_slack", "grid_slack"]
 
@@ -58,11 +59,16 @@ def roots_s(poles, sample_time_s: float | None) -> np.ndarray:
     return r
 
 
+def real_mask(s) -> np.ndarray:
+    """True for a real root: ``|Im s| <= 1e-9 (1 + |s|)`` (eigenvalue round-off)."""
+    s = np.asarray(s, dtype=complex)
+    return np.abs(s.imag) <= 1e-9 * (1.0 + np.abs(s))
+
+
 def drift_mask(s, tolerance_rad_s: float) -> np.ndarray:
     """True for a drift root: real and ``|s| <= tolerance_rad_s``."""
     s = np.asarray(s, dtype=complex)
-    a = np.abs(s)
-    return (a <= tolerance_rad_s) & (np.abs(s.imag) <= 1e-9 * (1.0 + a))
+    return (np.abs(s) <= tolerance_rad_s) & real_mask(s)
 
 
 @dataclass(frozen=True)
