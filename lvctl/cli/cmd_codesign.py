@@ -18,6 +18,7 @@ import argparse
 from lvctl.cli._types import SEED, count, real
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
+from lvctl.cli._vehicle import add_trajectory_arg, flown_vehicle
 
 __all__ = ["register", "run"]
 
@@ -33,6 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "and dispersions.",
     )
     p.add_argument("vehicle", help="vehicle file or bundled name")
+    add_trajectory_arg(p, "co-design")
     p.add_argument("--out", required=True, help="filter file to write (TOML)")
     p.add_argument("--schedule-out", required=True, help="gain schedule CSV to write")
     p.add_argument("--law", default="attitude", choices=("attitude", "drift-minimum",
@@ -101,7 +103,6 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.design.filter_file import write_filter
     from lvctl.design.options import CodesignOptions
     from lvctl.io import atomic_outputs
-    from lvctl.vehicle import load_vehicle
 
     search = CodesignOptions(law=args.law, sample_time_s=args.sample_time_s,
                              requirements=requirements_from_args(args), maxiter=args.maxiter,
@@ -116,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
                       blend_gyro_m=args.blend_gyro_m, blend_error=args.blend_error,
                       slosh_damping=args.slosh_damping, start=args.start,
                       guidance_omega_rad_s=args.guidance_omega_rad_s, search=search)
-    d = codesign_vehicle(load_vehicle(args.vehicle), job=job)
+    d = codesign_vehicle(flown_vehicle(args), job=job)
     with atomic_outputs() as outs:  # both files or neither
         write_filter(outs.path(args.out), d.filter_file)
         d.schedule.to_csv(outs.path(args.schedule_out))

@@ -17,6 +17,7 @@ import argparse
 from lvctl.cli._types import SEED, count, real
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
+from lvctl.cli._vehicle import add_trajectory_arg, flown_vehicle
 
 __all__ = ["register", "run"]
 
@@ -31,6 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "requirement slack over time slices and dispersions.",
     )
     p.add_argument("vehicle", help="vehicle file or bundled name")
+    add_trajectory_arg(p, "design the filter")
     p.add_argument("--schedule", required=True, help="gain schedule CSV (lvctl schedule)")
     p.add_argument("--out", required=True, help="filter file to write (TOML)")
     p.add_argument("--table", help="design table CSV (default: beside --out)")
@@ -70,7 +72,6 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.design.filter_file import write_filter
     from lvctl.design.filter_job import FilterJob, filter_design_vehicle
     from lvctl.io import atomic_outputs, write_table
-    from lvctl.vehicle import load_vehicle
 
     job = FilterJob(method=args.method, slices=args.slices, t_start_s=args.t_start,
                     t_end_s=args.t_end, sample_time_s=args.sample_time_s,
@@ -80,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
                     dispersions=not args.no_dispersions,
                     requirements=requirements_from_args(args), maxiter=args.maxiter,
                     popsize=args.popsize, seed=args.seed)
-    d = filter_design_vehicle(load_vehicle(args.vehicle), GainSchedule.from_csv(args.schedule),
+    d = filter_design_vehicle(flown_vehicle(args), GainSchedule.from_csv(args.schedule),
                               job=job, schedule_name=str(args.schedule))
     out = Path(args.out)
     written = [str(out)]

@@ -13,6 +13,7 @@ import argparse
 
 from lvctl.cli._types import count, real
 import math
+from datetime import date
 
 __all__ = ["register", "run"]
 
@@ -33,6 +34,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--nodes-out", help="also write the solution at every shooting node")
     p.add_argument("--program-out", help="also write the bare pitch program CSV")
     p.add_argument("--plot", help="also write a PNG plot of program and trajectory")
+    p.add_argument("--nominal-into", metavar="VEHICLE_FILE",
+                   help="also write the optimised trajectory as the [nominal] table of this "
+                        "vehicle file (the vehicle flown, e.g. VEHICLE itself), keeping its "
+                        "comments and layout; the analyses then fly it by default")
     for name, unit in (("target-altitude", "m"), ("target-speed", "m-s"),
                        ("target-perigee", "m"), ("target-apogee", "m")):
         p.add_argument(f"--{name}-{unit}", type=real(lo=0.0, lo_open=True, hi=1e8),
@@ -75,10 +80,13 @@ def _read_wind(path: str):
 
 def run(args: argparse.Namespace) -> int:
     """Optimise and write; return the exit code (SolveError -> 3 via the main CLI)."""
-    from lvctl.trajectory import AscentOptions, optimise_ascent
-    from lvctl.vehicle import load_vehicle
+    from lvctl.trajectory import AscentOptions, nominal_trajectory, optimise_ascent
+    from lvctl.vehicle import check_nominal_target, edit_nominal, load_vehicle
 
     vehicle = load_vehicle(args.vehicle)
+    if args.nominal_into:  # before the solve: the file must be this vehicle's
+        check_nominal_target(args.nominal_into, vehicle,
+                             source=f"--nominal-into {args.nominal_into}")
     wind = _read_wind(args.wind) if args.wind else None
     kw = {
         "target_kind": args.target_kind,
@@ -107,8 +115,18 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.io import atomic_outputs
     from lvctl.plot.trajectory import plot_ascent
 
+    nominal_text = None
+    if args.nominal_into:
+        nominal_text, _ = edit_nominal(
+            args.nominal_into, nominal_trajectory(sol), vehicle=vehicle,
+            comment=f"lvctl optimise-pitch {date.today().isoformat()}: "
+                    f"{'wind ' + args.wind if args.wind else 'calm air'}, IPOPT "
+                    f"{sol.stats['return_status']}")
     with atomic_outputs() as outs:  # every output, or none
         sol.to_csv(outs.path(args.out))
+        if nominal_text is not None:
+            with open(outs.path(args.nominal_into), "w", encoding="utf-8") as fh:
+                fh.write(nominal_text)
         if args.nodes_out:
             sol.to_csv(outs.path(args.nodes_out), series="nodes")
         if args.program_out:
@@ -122,5 +140,6 @@ def run(args: argparse.Namespace) -> int:
           f"cutoff {f['t_s']:.2f} s at {f['altitude_m'] / 1e3:.2f} km, {f['speed_m_s']:.1f} m/s, "
           f"gamma {math.degrees(f['gamma_rad']):.3f} deg, mass {f['mass_kg']:.1f} kg "
           f"(IPOPT {sol.stats['return_status']}, {sol.stats['iterations']} iterations)")
-    print(f"wrote {args.out}")
+    print(f"wrote {args.out}" + (f"; [nominal] of {args.nominal_into}"
+                                 if args.nominal_into else ""))
     return 0

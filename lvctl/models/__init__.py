@@ -5,6 +5,8 @@
 * :mod:`lvctl.models.slices`: its coefficients at time slices from a vehicle and
   a trajectory;
 * :mod:`lvctl.models.linearize`: exact linear models, vectorised over slices;
+* :mod:`lvctl.models.export`: the linear models written to ``.mat`` / ``.npz`` and read back;
+* :mod:`lvctl.models.modal_tables`: the computed modes as modal tables and CSV;
 * :mod:`lvctl.models.simulate`: nonlinear time-varying reference simulation;
 * :mod:`lvctl.core.interp` and :mod:`lvctl.core.tables` (the core layer): smooth CasADi
   tables, re-exported here;
@@ -27,6 +29,7 @@ _EXPORTS = {
     "TrajectoryTable": "flight",
     "flight_conditions": "flight",
     "read_trajectory": "flight",
+    "with_trajectory": "flight",
     "evaluate_table": "lvctl.core.interp",
     "smooth_table": "lvctl.core.interp",
     "table_ppoly": "lvctl.core.interp",
@@ -34,6 +37,13 @@ _EXPORTS = {
     "flex_model_for": "linearize",
     "linear_models": "linearize",
     "linearize": "linearize",
+    "ExportedModels": "export",
+    "exported_models": "export",
+    "load_linear_models": "export",
+    "read_linear_models": "export",
+    "write_linear_models": "export",
+    "export_modes": "modal_tables",
+    "mode_tables": "modal_tables",
     "SimulationResult": "simulate",
     "simulate_flex": "simulate",
     "FlexSimOptions": "simulate",
@@ -58,6 +68,7 @@ __all__ = [
     "flight_conditions",
     "TrajectoryTable",
     "read_trajectory",
+    "with_trajectory",
     "smooth_table",
     "evaluate_table",
     "table_ppoly",
@@ -65,6 +76,13 @@ __all__ = [
     "linearize",
     "linear_models",
     "flex_model_for",
+    "mode_tables",
+    "export_modes",
+    "ExportedModels",
+    "exported_models",
+    "write_linear_models",
+    "load_linear_models",
+    "read_linear_models",
     "SimulationResult",
     "simulate_flex",
     "FlexSimOptions",

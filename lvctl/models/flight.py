@@ -8,16 +8,18 @@ are recomputed from the US Standard Atmosphere 1976 when absent).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+import dataclasses
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.io import read_table
+from lvctl.vehicle import NominalTrajectory
 
-__all__ = ["FlightConditions", "flight_conditions", "TrajectoryTable", "read_trajectory"]
+__all__ = ["FlightConditions", "flight_conditions", "TrajectoryTable", "read_trajectory",
+           "with_trajectory"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,3 +158,47 @@ def read_trajectory(path) -> TrajectoryTable:
         gamma_rad=opt("gamma_deg", np.pi / 180), mach=opt("mach"), q_Pa=opt("q_Pa"),
         path=str(path),
     )
+
+
+def with_trajectory(vehicle, traj):
+    """The vehicle with ``traj`` as its ``[nominal]`` trajectory (the one analyses fly).
+
+    Every analysis that flies a vehicle's nominal (schedules, filter design,
+    co-design, the sign-off, loads) flies a pitch program from ``lvctl optimise-pitch``
+    this way. Mach number and dynamic pressure come from the table when it has them,
+    else from the US Standard Atmosphere 1976; the flight-path angle, when absent,
+    from the climb rate (``sin gamma = h' / V``).
+
+    Parameters
+    ----------
+    vehicle : lvctl.vehicle.Vehicle
+    traj : TrajectoryTable
+        For example :func:`read_trajectory` of an ``optimise-pitch`` CSV.
+
+    Returns
+    -------
+    lvctl.vehicle.Vehicle
+        A copy with ``nominal`` replaced.
+
+    Raises
+    ------
+    InputError
+        The trajectory runs outside the vehicle's powered flight (naming its file).
+    """
+    where = getattr(traj, "path", "") or "trajectory"
+    t = np.asarray(traj.t_s, dtype=float)
+    t_end = max(float(st.t_burnout_s) for st in vehicle.stages)
+    if t[0] < -1e-9 or t[-1] > t_end + 1e-6 * max(1.0, t_end):
+        raise InputError(f"{where}: the trajectory runs {t[0]:g}-{t[-1]:g} s, beyond the "
+                         f"powered flight of {vehicle.name}, 0-{t_end:g} s (the last burnout)")
+    fc = flight_conditions(vehicle, traj, t)
+    gamma = getattr(traj, "gamma_rad", None)
+    if gamma is None:
+        climb = np.gradient(np.asarray(traj.altitude_m, dtype=float), t)
+        gamma = np.arcsin(np.clip(climb / np.maximum(fc.speed_m_s, 1e-9), -1.0, 1.0))
+    nominal = NominalTrajectory(
+        t_s=tuple(float(x) for x in t), altitude_m=tuple(float(x) for x in fc.altitude_m),
+        speed_m_s=tuple(float(x) for x in fc.speed_m_s),
+        gamma_rad=tuple(float(x) for x in np.asarray(gamma, dtype=float)),
+        mach=tuple(float(x) for x in fc.mach), q_Pa=tuple(float(x) for x in fc.q_Pa))
+    return dataclasses.replace(vehicle, nominal=nominal)

@@ -1,7 +1,9 @@
 """Vehicle descriptions: the TOML schema, loading, validation and interpolation."""
 
 from lvctl.vehicle.io import dump_vehicle, load_vehicle, vehicle_from_mapping, vehicle_to_toml
+from lvctl.vehicle.modal_csv import read_modal_csv, write_modal_csv
 from lvctl.vehicle.mission import Mission, NominalTrajectory, Target
+from lvctl.vehicle.nominal_file import check_nominal_target, edit_nominal, write_nominal
 from lvctl.vehicle.equipment import Actuator, LoadStation, RateBlend, Sensors, Slosh
 from lvctl.vehicle.schema import (
     Aero,
@@ -23,6 +25,11 @@ __all__ = [
     "dump_vehicle",
     "vehicle_from_mapping",
     "vehicle_to_toml",
+    "write_nominal",
+    "edit_nominal",
+    "check_nominal_target",
+    "read_modal_csv",
+    "write_modal_csv",
     "with_slosh_damping",
     "Vehicle",
     "VehicleState",

@@ -15,22 +15,100 @@ import typing
 from collections.abc import Mapping
 from typing import Any, Union
 
-__all__ = ["Problems", "read_dataclass", "to_mapping", "fmt_value"]
+__all__ = ["Problems", "read_dataclass", "to_mapping", "fmt_value", "is_partial"]
 
 
 class Problems(list):
     """A list of problem messages, each ``path: message (got value)``."""
 
     def add(self, path: str, message: str, value: object = dataclasses.MISSING) -> None:
-        """Record one problem at ``path``."""
+        """Record one problem at ``path`` (a problem already recorded is not repeated)."""
         got = "" if value is dataclasses.MISSING else f" (got {fmt_value(value)})"
-        self.append(f"{path or '<top>'}: {message}{got}")
+        line = f"{path or '<top>'}: {message}{got}"
+        if line not in self:
+            self.append(line)
+
+
+def _plain(value: object) -> object:
+    """Numpy scalars and arrays as plain Python numbers and lists (for messages)."""
+    if hasattr(value, "tolist") and type(value).__module__ == "numpy":
+        return value.tolist()
+    if isinstance(value, (tuple, list)):
+        return type(value)(_plain(v) for v in value)
+    return value
 
 
 def fmt_value(value: object) -> str:
-    """Short printable form of a value for an error message."""
-    text = repr(value)
+    """Short printable form of a value for an error message (plain numbers, no numpy)."""
+    text = repr(_plain(value))
     return text if len(text) <= 60 else text[:57] + "..."
+
+
+_PARTIAL = "_lvctl_partial"
+
+
+def is_partial(value: object) -> bool:
+    """True for an object (or a tuple holding one) built from a table with problems.
+
+    Such objects exist only while a file is read, so that the cross-field checks of
+    the tables around a bad field still run and every problem is reported in one pass;
+    a reader that recorded problems raises, so none reaches a user.
+    """
+    if isinstance(value, tuple):
+        return any(is_partial(v) for v in value)
+    return bool(getattr(value, _PARTIAL, False))
+
+
+class _Bad:
+    """Stands for a field that could not be read: any use of it raises.
+
+    Any use raises ``TypeError`` (``AttributeError`` for an attribute). A check that
+    touches a bad field is therefore skipped (its problem is already recorded) instead
+    of reporting a consequence of it, and ``is None`` tests stay false, so that an
+    unreadable optional field is not taken for an absent one.
+    """
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "<unreadable>"
+
+    def __bool__(self) -> bool:
+        raise TypeError("unreadable field")
+
+    def __getattr__(self, name: str) -> Any:
+        raise AttributeError("unreadable field")
+
+    def __len__(self) -> int:
+        raise TypeError("unreadable field")
+
+    def __iter__(self):
+        raise TypeError("unreadable field")
+
+    def __float__(self) -> float:
+        raise TypeError("unreadable field")
+
+
+_BAD = _Bad()
+
+
+def _partial(cls: type, kwargs: dict[str, Any], bad: set[str]) -> Any:
+    """An instance of ``cls`` with the fields that were read (``_BAD`` where unreadable)."""
+    obj = object.__new__(cls)
+    for f in dataclasses.fields(cls):
+        if f.name in bad:
+            v = _BAD
+        elif f.name in kwargs:
+            v = kwargs[f.name]
+        elif f.default is not dataclasses.MISSING:
+            v = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            v = f.default_factory()
+        else:
+            v = None
+        object.__setattr__(obj, f.name, v)
+    object.__setattr__(obj, _PARTIAL, True)
+    return obj
 
 
 def _join(path: str, key: str) -> str:
@@ -103,6 +181,8 @@ def _read(value: object, tp: Any, path: str, problems: Problems, meta: Mapping) 
         items = [_read(v, item_tp, f"{path}[{i}]", problems, meta) for i, v in enumerate(value)]
         if any(i is None for i in items):
             return None
+        if any(is_partial(i) for i in items):
+            return tuple(items)
         if meta.get("increasing") and item_tp is float:
             for i in range(1, len(items)):
                 if not items[i] > items[i - 1]:
@@ -119,8 +199,12 @@ def _read(value: object, tp: Any, path: str, problems: Problems, meta: Mapping) 
 def read_dataclass(cls: type, data: object, path: str, problems: Problems) -> Any:
     """Build ``cls`` from a mapping, recording every problem in ``problems``.
 
-    Returns ``None`` when a problem prevents construction. After construction the
-    instance's ``_check(path, problems)`` hook, if defined, adds cross-field checks.
+    Returns ``None`` when the data is not a table. When a problem in a field prevents
+    construction, returns a partial instance (:func:`is_partial`) with the fields that
+    were read, so that the cross-field checks of this table and of the tables around it
+    still run: a file's problems are all reported in one pass. After construction the
+    instance's ``_check(path, problems)`` hook, if defined, adds cross-field checks; on
+    a partial instance, a check that needs a missing field is skipped.
     """
     if not isinstance(data, Mapping):
         problems.add(path, f"expected a table for {cls.__name__}", data)
@@ -131,6 +215,7 @@ def read_dataclass(cls: type, data: object, path: str, problems: Problems) -> An
             known = ", ".join(sorted(fields))
             problems.add(_join(path, key), f"unknown key (known: {known})")
     kwargs: dict[str, Any] = {}
+    bad: set[str] = set()
     ok = True
     hints = typing.get_type_hints(cls)
     for name, f in fields.items():
@@ -142,23 +227,25 @@ def read_dataclass(cls: type, data: object, path: str, problems: Problems) -> An
             )
             if not has_default:
                 problems.add(fpath, "missing required field")
+                bad.add(name)
                 ok = False
             continue
         value = _read(data[name], hints[name], fpath, problems, f.metadata)
-        if value is None and not optional:
+        if value is None:  # a value given in the file that could not be read
+            bad.add(name)
+            ok = False
+        elif is_partial(value):
             ok = False
         kwargs[name] = value
-    if not ok:
-        return None
-    obj = cls(**kwargs)
+    obj = cls(**kwargs) if ok else _partial(cls, kwargs, bad)
     check = getattr(obj, "_check", None)
     if check is not None:
         n_before = len(problems)
         try:
             check(path, problems)
-        except (ArithmeticError, ValueError, IndexError, TypeError):
-            # cross-field checks on values already reported as bad may fail; the
-            # problems recorded so far say what is wrong
+        except (ArithmeticError, ValueError, IndexError, TypeError, AttributeError, KeyError):
+            # cross-field checks on values already reported as bad (or missing from a
+            # partial table) may fail; the problems recorded so far say what is wrong
             if not n_before:
                 raise
     return obj

@@ -379,11 +379,28 @@ class ModeTable:
 
 @dataclass(frozen=True)
 class Structure:
-    """Either beam properties or precomputed modal tables (not both)."""
+    """Beam properties, precomputed modal tables, or a modal-data CSV (one of the three).
+
+    Attributes
+    ----------
+    beam : Beam, optional
+        Beam properties from which lvctl computes the modes.
+    modes : tuple of ModeTable, optional
+        Precomputed modal tables.
+    modes_csv : str, optional
+        A modal-data CSV (:mod:`lvctl.vehicle.modal_csv`), relative to the vehicle file.
+        Input only: loading reads it into ``modes`` (and leaves this None), so a loaded
+        vehicle written back holds its modes inline.
+    """
 
     beam: Beam | None = _opt()
     modes: tuple[ModeTable, ...] | None = _opt()
+    modes_csv: str | None = _opt()
 
     def _check(self, path: str, problems: Problems) -> None:
-        if (self.beam is None) == (self.modes is None):
-            problems.add(path, "give either beam or modes")
+        given = [k for k in ("beam", "modes", "modes_csv") if getattr(self, k) is not None]
+        if len(given) != 1:
+            problems.add(path, "give one of beam, modes or modes_csv"
+                         + (f" (given: {', '.join(given)})" if given else ""))
+        if isinstance(self.modes_csv, str) and not self.modes_csv.strip():
+            problems.add(f"{path}.modes_csv", "must name a CSV file", self.modes_csv)

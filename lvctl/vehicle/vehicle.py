@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lvctl.vehicle._reader import Problems, fmt_value
+from lvctl.vehicle._reader import Problems, fmt_value, is_partial
 from lvctl.vehicle.mission import Mission, NominalTrajectory
 from lvctl.vehicle.equipment import Actuator, LoadStation, Sensors, Slosh
 from lvctl.vehicle.schema import (
@@ -24,6 +24,15 @@ P_SL_PA = 101325.0  # sea-level pressure of the US Standard Atmosphere 1976
 
 #: Longest body accepted, m (the longest launch vehicles are about 120 m).
 MAX_LENGTH_M = 300.0
+#: Largest gimbal deflection accepted, rad (flown TVC gimbals reach 5 to 10 deg).
+MAX_GIMBAL_RAD = float(np.radians(20.0))
+#: Largest gimbal rate accepted, rad/s (flown TVC actuators reach 5 to 30 deg/s).
+MAX_GIMBAL_RATE_RAD_S = float(np.radians(120.0))
+
+
+def _seq(value) -> tuple:
+    """``value`` if it is a tuple (of a table that was read), else nothing to check."""
+    return value if isinstance(value, tuple) else ()
 
 
 @dataclass(frozen=True)
@@ -116,89 +125,127 @@ class Vehicle:
 
     # ----------------------------------------------------------------- checks
     def _check(self, path: str, problems: Problems) -> None:
-        L = self.geometry.length_m
+        """Cross-table checks, each run on its own.
 
-        def on_body(where: str, value: float) -> None:
+        On a partial vehicle (a table had problems, :func:`lvctl.vehicle._reader.is_partial`)
+        a check that needs an unreadable field is skipped and the others still run, so
+        that ``lvctl check`` reports every problem of a file in one pass.
+        """
+        partial = is_partial(self)
+        for check in self._checks(problems):
+            try:
+                check()
+            except (ArithmeticError, ValueError, IndexError, TypeError, AttributeError):
+                if not (partial or problems):
+                    raise
+
+    def _checks(self, problems: Problems):
+        """The individual checks (callables) of :meth:`_check`."""
+        def on_body(where: str, value) -> None:
+            L = self.geometry.length_m
             if not (-1e-9 <= value <= L + 1e-9):
-                problems.add(where, f"station is off the body [0, {L}] m", value)
+                problems.add(where, f"station is off the body [0, {fmt_value(L)}] m", value)
 
-        first = self.stages[0]
-        if abs(first.t_ignition_s) > 1e-9:
-            problems.add("stages[0].t_ignition_s", "the first stage ignites at lift-off, 0 s",
-                         first.t_ignition_s)
-        for i in range(1, len(self.stages)):
+        def first_on_body(where: str, values) -> None:
+            for j, x in enumerate(values):
+                if not (-1e-9 <= x <= self.geometry.length_m + 1e-9):
+                    on_body(f"{where}[{j}]", x)
+                    return
+
+        def first_stage() -> None:
+            first = self.stages[0]
+            if abs(first.t_ignition_s) > 1e-9:
+                problems.add("stages[0].t_ignition_s", "the first stage ignites at lift-off, "
+                             "0 s", first.t_ignition_s)
+
+        def stage_order(i: int) -> None:
             prev, cur = self.stages[i - 1], self.stages[i]
             if cur.t_ignition_s < prev.t_end_s - 1e-9:
-                problems.add(
-                    f"stages[{i}].t_ignition_s",
-                    f"before the end of stages[{i - 1}] at {fmt_value(prev.t_end_s)} s",
-                    cur.t_ignition_s,
-                )
-        for i, st in enumerate(self.stages):
-            on_body(f"stages[{i}].gimbal_station_m", st.gimbal_station_m)
-            for j, x in enumerate(st.mass.x_cg_m):
-                if not (-1e-9 <= x <= L + 1e-9):
-                    on_body(f"stages[{i}].mass.x_cg_m[{j}]", x)
-                    break
-        if self.aero.x_cp_m is not None:
-            for j, x in enumerate(self.aero.x_cp_m):
-                if not (-1e-9 <= x <= L + 1e-9):
-                    on_body(f"aero.x_cp_m[{j}]", x)
-                    break
-        if self.aero.distributed is not None:
-            for j, x in enumerate(self.aero.distributed.station_m):
-                on_body(f"aero.distributed.station_m[{j}]", x)
-        for k in ("attitude_gyro_m", "rate_gyro_m", "accelerometer_m"):
-            on_body(f"sensors.{k}", getattr(self.sensors, k))
-        if self.sensors.rate_blend is not None:
-            on_body("sensors.rate_blend.station_m", self.sensors.rate_blend.station_m)
-        for i, ls in enumerate(self.load_stations):
-            on_body(f"load_stations[{i}].station_m", ls.station_m)
-        for i, s in enumerate(self.slosh):
-            for j, x in enumerate(s.station_m):
-                if not (-1e-9 <= x <= L + 1e-9):
-                    on_body(f"slosh[{i}].station_m[{j}]", x)
-                    break
-        if self.structure is not None and self.structure.beam is not None:
-            xb = self.structure.beam.x_m
-            on_body("structure.beam.x_m[0]", xb[0])
-            on_body(f"structure.beam.x_m[{len(xb) - 1}]", xb[-1])
-        if self.structure is not None and self.structure.modes is not None:
-            for i, mt in enumerate(self.structure.modes):
-                on_body(f"structure.modes[{i}].x_m[0]", mt.x_m[0])
-                on_body(f"structure.modes[{i}].x_m[{len(mt.x_m) - 1}]", mt.x_m[-1])
-        if self.mission is not None and self.mission.target_stage is not None:
-            if self.mission.target_stage >= len(self.stages):
-                problems.add("mission.target_stage", f"no such stage (there are "
-                             f"{len(self.stages)})", self.mission.target_stage)
-        names = [ls.name for ls in self.load_stations]
-        for n in sorted({n for n in names if names.count(n) > 1}):
-            problems.add("load_stations", f"duplicate name {n!r}")
-        self._check_plausible(problems)
+                problems.add(f"stages[{i}].t_ignition_s",
+                             f"before the end of stages[{i - 1}] at {fmt_value(prev.t_end_s)} s",
+                             cur.t_ignition_s)
 
-    def _check_plausible(self, problems: Problems) -> None:
+        yield first_stage
+        stages = _seq(self.stages)
+        for i in range(1, len(stages)):
+            yield lambda i=i: stage_order(i)
+        for i, st in enumerate(stages):
+            yield lambda i=i, st=st: on_body(f"stages[{i}].gimbal_station_m", st.gimbal_station_m)
+            yield lambda i=i, st=st: first_on_body(f"stages[{i}].mass.x_cg_m", st.mass.x_cg_m)
+        yield lambda: (self.aero.x_cp_m is None
+                       or first_on_body("aero.x_cp_m", self.aero.x_cp_m))
+
+        def distributed() -> None:
+            if self.aero.distributed is not None:
+                for j, x in enumerate(self.aero.distributed.station_m):
+                    on_body(f"aero.distributed.station_m[{j}]", x)
+        yield distributed
+        for k in ("attitude_gyro_m", "rate_gyro_m", "accelerometer_m"):
+            yield lambda k=k: on_body(f"sensors.{k}", getattr(self.sensors, k))
+        yield lambda: (self.sensors.rate_blend is None
+                       or on_body("sensors.rate_blend.station_m",
+                                  self.sensors.rate_blend.station_m))
+        for i, ls in enumerate(_seq(self.load_stations)):
+            yield lambda i=i, ls=ls: on_body(f"load_stations[{i}].station_m", ls.station_m)
+        for i, s in enumerate(_seq(self.slosh)):
+            yield lambda i=i, s=s: first_on_body(f"slosh[{i}].station_m", s.station_m)
+
+        def structure() -> None:
+            st = self.structure
+            if st is not None and st.beam is not None:
+                xb = st.beam.x_m
+                on_body("structure.beam.x_m[0]", xb[0])
+                on_body(f"structure.beam.x_m[{len(xb) - 1}]", xb[-1])
+            if st is not None and st.modes is not None:
+                for i, mt in enumerate(st.modes):
+                    on_body(f"structure.modes[{i}].x_m[0]", mt.x_m[0])
+                    on_body(f"structure.modes[{i}].x_m[{len(mt.x_m) - 1}]", mt.x_m[-1])
+        yield structure
+
+        def target_stage() -> None:
+            if self.mission is not None and self.mission.target_stage is not None:
+                if self.mission.target_stage >= len(self.stages):
+                    problems.add("mission.target_stage", f"no such stage (there are "
+                                 f"{len(self.stages)})", self.mission.target_stage)
+        yield target_stage
+
+        def names() -> None:
+            names = [ls.name for ls in self.load_stations]
+            for n in sorted({n for n in names if names.count(n) > 1}):
+                problems.add("load_stations", f"duplicate name {n!r}")
+        yield names
+        yield from self._plausible(problems)
+
+    def _plausible(self, problems: Problems):
         """Physical plausibility: a vehicle that cannot fly is refused, not flown."""
-        L = self.geometry.length_m
-        if L > MAX_LENGTH_M:
-            problems.add("geometry.length_m", f"longer than any launch vehicle "
-                         f"({MAX_LENGTH_M:g} m)", L)
-        if self.structure is not None and self.structure.beam is not None:
-            xb = self.structure.beam.x_m
-            if xb[-1] - xb[0] < 0.5 * L:
-                problems.add("structure.beam.x_m", f"spans {float(xb[-1] - xb[0]):g} m of "
-                             f"a {fmt_value(L)} m body (geometry.length_m): the beam must "
-                             "cover the body", (float(xb[0]), float(xb[-1])))
-        first = self.stages[0]
-        thrust = first.thrust_sl_N if first.thrust_sl_N is not None else first.thrust_vac_N
-        frac = (1.0 if first.throttle is None
-                else float(np.interp(0.0, first.throttle.t_s, first.throttle.fraction)))
-        m0 = float(first.mass.mass_kg[0])
-        tw = thrust * frac / (m0 * G0_M_S2) if m0 > 0 else float("inf")
-        if tw < 1.0:
-            problems.add("stages[0].thrust_sl_N", f"thrust-to-weight at lift-off is "
-                         f"{tw:.3f} (mass {fmt_value(m0)} kg): the vehicle does not lift off",
-                         thrust)
-        for i, st in enumerate(self.stages):
+        def length() -> None:
+            L = self.geometry.length_m
+            if L > MAX_LENGTH_M:
+                problems.add("geometry.length_m", f"longer than any launch vehicle "
+                             f"({MAX_LENGTH_M:g} m)", L)
+
+        def beam_span() -> None:
+            L = self.geometry.length_m
+            if self.structure is not None and self.structure.beam is not None:
+                xb = self.structure.beam.x_m
+                if xb[-1] - xb[0] < 0.5 * L:
+                    problems.add("structure.beam.x_m", f"spans {float(xb[-1] - xb[0]):g} m of "
+                                 f"a {fmt_value(L)} m body (geometry.length_m): the beam must "
+                                 "cover the body", (float(xb[0]), float(xb[-1])))
+
+        def liftoff() -> None:
+            first = self.stages[0]
+            thrust = first.thrust_sl_N if first.thrust_sl_N is not None else first.thrust_vac_N
+            frac = (1.0 if first.throttle is None
+                    else float(np.interp(0.0, first.throttle.t_s, first.throttle.fraction)))
+            m0 = float(first.mass.mass_kg[0])
+            tw = thrust * frac / (m0 * G0_M_S2) if m0 > 0 else float("inf")
+            if tw < 1.0:
+                problems.add("stages[0].thrust_sl_N", f"thrust-to-weight at lift-off is "
+                             f"{tw:.3f} (mass {m0:.6g} kg): the vehicle does not "
+                             "lift off", thrust)
+
+        def burnout(i: int, st: Stage) -> None:
             t = [float(x) for x in st.mass.t_s]
             m = [float(x) for x in st.mass.mass_kg]
             for k in range(len(t) - 1):  # after burnout only jettisons (< 0.5 s) lose mass
@@ -208,7 +255,28 @@ class Vehicle:
                                  f"the mass falls from {fmt_value(m[k])} kg at "
                                  f"{fmt_value(t[k])} s after burnout at "
                                  f"{fmt_value(float(st.t_burnout_s))} s (t_burnout_s)", m[k + 1])
-                    break
+                    return
+
+        def actuator() -> None:
+            a = self.actuator
+            if a.position_limit_rad > MAX_GIMBAL_RAD:
+                problems.add("actuator.position_limit_rad", f"a gimbal limit of "
+                             f"{np.degrees(a.position_limit_rad):.4g} deg: no launch-vehicle "
+                             f"engine gimbals beyond {np.degrees(MAX_GIMBAL_RAD):.0f} deg (a "
+                             "value in degrees? the file is in radians)", a.position_limit_rad)
+            if a.rate_limit_rad_s > MAX_GIMBAL_RATE_RAD_S:
+                problems.add("actuator.rate_limit_rad_s", f"a gimbal rate limit of "
+                             f"{np.degrees(a.rate_limit_rad_s):.4g} deg/s: beyond "
+                             f"{np.degrees(MAX_GIMBAL_RATE_RAD_S):.0f} deg/s of any TVC "
+                             "actuator (a value in degrees? the file is in rad/s)",
+                             a.rate_limit_rad_s)
+
+        yield length
+        yield beam_span
+        yield liftoff
+        for i, st in enumerate(_seq(self.stages)):
+            yield lambda i=i, st=st: burnout(i, st)
+        yield actuator
 
     # ------------------------------------------------------------- properties
     @property

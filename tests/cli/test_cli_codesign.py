@@ -84,3 +84,47 @@ def test_codesign_records_the_slosh_damping_it_designed_for(tmp_path, capsys):
     assert exc.value.code == 2
     assert "argument --slosh-damping: 1.5 must be <= 1" in capsys.readouterr().err
     assert not (tmp_path / "x.toml").exists(), "nothing written on bad input"
+
+
+def _scaled_trajectory(tmp_path, v, q_scale):
+    """The vehicle's nominal as an optimise-pitch style CSV, with q scaled (another flight)."""
+    from lvctl.io import write_table
+
+    n = v.nominal
+    path = tmp_path / "pitch.csv"
+    write_table(path, {"time_s": n.t_s, "altitude_m": n.altitude_m, "speed_m_s": n.speed_m_s,
+                       "gamma_deg": np.degrees(n.gamma_rad), "mach": n.mach,
+                       "q_Pa": q_scale * np.asarray(n.q_Pa)})
+    return path
+
+
+def test_codesign_and_filter_design_fly_trajectory(tmp_path, capsys):
+    """--trajectory: the schedule is designed along that trajectory, not the [nominal]."""
+    from lvctl.models import read_trajectory
+
+    v = examples.load("saturn_v_class")
+    pitch = _scaled_trajectory(tmp_path, v, 0.8)
+    out, gains = tmp_path / "f.toml", tmp_path / "g.csv"
+    rc = cli(["codesign", "saturn_v_class", "--trajectory", str(pitch), "--out", str(out),
+              "--schedule-out", str(gains), "--slices", "3", "--design-slices", "2",
+              "--rounds", "0", "--no-dispersions", "--knots", "1", "150", "--maxiter", "1",
+              "--popsize", "1", "--polish", "2", "--schedule-slices", "8", "--quiet"])
+    assert rc in (0, 1), capsys.readouterr().err
+    ff = read_filter(out)
+    t = np.linspace(1.0, v.nominal.t_s[-1], 8)
+    traj = read_trajectory(pitch)
+    kw = dict(omega_c=ff.schedule.omega_rule(), zeta_c=ff.schedule.zeta_rule(),
+              law="attitude", fit=None)
+    along = design_schedule(rigid_coefficients(v, traj, t), **kw)
+    nominal = design_schedule(rigid_coefficients(v, None, t), **kw)
+    s = GainSchedule.from_csv(gains)
+    assert s.same_as(along), "the schedule is the design along --trajectory"
+    assert not s.same_as(nominal), "and differs from the one along [nominal] (q is 0.8 x)"
+    # filter-design takes it too; a trajectory beyond the powered flight is refused first
+    bad = tmp_path / "long.csv"
+    bad.write_text("time_s,altitude_m,speed_m_s\n0.0,0.0,1.0\n400.0,9.0e4,3000.0\n")
+    assert cli(["filter-design", "saturn_v_class", "--schedule", str(gains),
+                "--trajectory", str(bad), "--out", str(tmp_path / "x.toml")]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "beyond the powered flight" in err, err
+    assert not (tmp_path / "x.toml").exists()

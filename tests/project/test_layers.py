@@ -157,16 +157,21 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_codesign.py:lvctl.design.options":
         _HELP + "design.options, signoff.requirements, signoff.dispersions",
     "lvctl/cli/cmd_codesign.py:lvctl.io": _PENDING + "io.atomic, already loaded by --help",
-    "lvctl/cli/cmd_codesign.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_demo.py:lvctl.cli._demo":
         _HELP + "the demo's 12 modules; tests/cli/test_demo.py patches lvctl.cli._demo.run_demo, "
         "which this import reads at call time",
+    "lvctl/cli/cmd_export.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
+    "lvctl/cli/cmd_export.py:lvctl.design.filter_export": _HELP + f"cvxpy, {_CTRL}",
+    "lvctl/cli/cmd_export.py:lvctl.design.loop_export": _HELP + f"casadi, cvxpy, {_CTRL}",
+    "lvctl/cli/cmd_export.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
+    "lvctl/cli/cmd_export.py:lvctl.models": _HELP + f"casadi and {_CTRL} (models.linearize)",
+    "lvctl/cli/cmd_export.py:lvctl.models.export": _HELP + f"{_CTRL} and scipy.io",
+    "lvctl/cli/cmd_export.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_filter_design.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_filter_design.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_filter_design.py:lvctl.design.filter_job":
         _HELP + "control, scipy and casadi (the filter search)",
     "lvctl/cli/cmd_filter_design.py:lvctl.io": _PENDING + "io.table, already loaded by --help",
-    "lvctl/cli/cmd_filter_design.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_loads.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
     "lvctl/cli/cmd_loads.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
@@ -175,6 +180,8 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_loads.py:lvctl.loads": _HELP + "scipy (loads.distributed, loads.statistics)",
     "lvctl/cli/cmd_loads.py:lvctl.plot.loads": _HELP + "matplotlib",
     "lvctl/cli/cmd_loads.py:lvctl.vehicle": _LOADED,
+    "lvctl/cli/cmd_modes.py:lvctl.models.modal_tables":
+        _HELP + "models.slices and models.flight (and scipy.linalg when the modes are solved)",
     "lvctl/cli/cmd_optimise_pitch.py:lvctl.io": _PENDING + "io.table, already loaded by --help",
     "lvctl/cli/cmd_optimise_pitch.py:lvctl.plot.trajectory": _HELP + "matplotlib",
     "lvctl/cli/cmd_optimise_pitch.py:lvctl.env.wind.measured": _HELP + "scipy (wind readers)",
@@ -194,6 +201,8 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_schedule.py:lvctl.plot.autopilot": _HELP + f"matplotlib, cvxpy, {_CTRL}",
     "lvctl/cli/cmd_schedule.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_stability.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
+    "lvctl/cli/_vehicle.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
+    "lvctl/cli/_vehicle.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_stability.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_stability.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_stability.py:lvctl.design.templates": _HELP + f"casadi, cvxpy, {_CTRL}",

@@ -137,7 +137,43 @@ def test_every_problem_is_reported_at_once(saturn_data):
     d = _mutate(d, ("actuator", "freq_hz"), -1.0)
     d = _mutate(d, ("mission", "max_q_Pa"), None, delete=True)
     err = problems_of(d)
-    assert len(err.problems) >= 3, err.problems
+    paths = sorted(p.split(": ")[0] for p in err.problems)
+    assert paths == ["actuator.freq_hz", "geometry.length_m", "mission.max_q_Pa"], err.problems
+
+
+def test_problems_in_and_across_tables_are_reported_in_one_pass(saturn_data):
+    """A bad field inside a stage must not hide the cross-table and plausibility checks.
+
+    The stage with an unreadable Isp is still checked against the body (sensors),
+    lift-off thrust-to-weight and the actuator, and nothing is reported as a consequence
+    of the unreadable field (no 'give both thrust_sl_N and isp_sl_s', no mass-flow
+    mismatch, which needs the Isp).
+    """
+    d = _mutate(saturn_data, ("stages", 0, "isp_vac_s"), "302 s")
+    d = _mutate(d, ("sensors", "rate_gyro_m"), -3.0)
+    d = _mutate(d, ("actuator", "position_limit_rad"), 5.16)  # degrees typed for radians
+    d = _mutate(d, ("stages", 0, "mass", "mass_kg"),
+                [3.0 * m for m in saturn_data["stages"][0]["mass"]["mass_kg"]])
+    err = problems_of(d)
+    paths = [p.split(": ")[1] for p in str(err).splitlines()]
+    assert paths == ["stages[0].isp_vac_s", "sensors.rate_gyro_m", "stages[0].thrust_sl_N",
+                     "actuator.position_limit_rad"], str(err)
+    text = str(err)
+    assert "thrust-to-weight at lift-off is 0.417" in text, text  # 1/3 of Saturn's 1.25
+    assert "295.6 deg" in text and "degrees?" in text, text
+    assert "np." not in text and len(set(err.problems)) == len(err.problems), text
+
+
+def test_messages_print_plain_numbers():
+    from lvctl.vehicle._reader import Problems, fmt_value
+
+    assert fmt_value(np.float64(1.5)) == "1.5"
+    assert fmt_value((np.float64(0.0), np.int64(3))) == "(0.0, 3)"
+    assert fmt_value(np.array([1.0, 2.0])) == "[1.0, 2.0]"
+    p = Problems()
+    p.add("a.b", "bad", np.float64(2.0))
+    p.add("a.b", "bad", 2.0)  # the same problem twice is reported once
+    assert p == ["a.b: bad (got 2.0)"]
 
 
 def test_toml_syntax_error_names_line(tmp_path):
