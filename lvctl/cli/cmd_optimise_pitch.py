@@ -125,7 +125,8 @@ def run(args: argparse.Namespace) -> int:
     with atomic_outputs() as outs:  # every output, or none
         sol.to_csv(outs.path(args.out))
         if nominal_text is not None:
-            with open(outs.path(args.nominal_into), "w", encoding="utf-8") as fh:
+            with open(outs.path(args.nominal_into, replaces_input=True), "w",
+                      encoding="utf-8") as fh:
                 fh.write(nominal_text)
         if args.nodes_out:
             sol.to_csv(outs.path(args.nodes_out), series="nodes")

@@ -80,8 +80,11 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory:
         trajectory_fits(vehicle, traj, args.trajectory)
     t_tab = np.asarray(traj.t_s, dtype=float)
-    t0, t1 = time_window(args, float(t_tab[0]), float(t_tab[-1]),
-                         what=f"the trajectory of {args.trajectory or vehicle.name}")
+    t_last = min(float(t_tab[-1]), vehicle.controlled_end_s)
+    t0, t1 = time_window(args, float(t_tab[0]), t_last,
+                         what=f"the trajectory of {args.trajectory or vehicle.name}"
+                              + (f", steered to {t_last:g} s (the end of gimballed thrust)"
+                                 if t_last < float(t_tab[-1]) else ""))
     if args.t_table and (min(args.t_table) > t1 or max(args.t_table) < t0):
         raise InputError(f"--t-table {' '.join(f'{x:g}' for x in args.t_table)}: the target "
                          f"table does not reach the slices, {t0:g}-{t1:g} s")

@@ -22,6 +22,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
+from lvctl.core.toml import tracking_inputs
 from lvctl.errors import LvctlError, SolveError
 
 __all__ = ["main", "build_parser", "Terminated", "EXIT_CODES"]
@@ -81,7 +82,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError:  # not the main thread: leave SIGTERM alone
         old = None
     try:
-        return int(args.func(args) or 0)
+        with tracking_inputs():  # an output may not replace a file the command read
+            return int(args.func(args) or 0)
     except SolveError as exc:
         print(f"{name}: solver failed: {exc}", file=sys.stderr)
         return 3

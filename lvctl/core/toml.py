@@ -14,7 +14,8 @@ import sys
 import tomllib
 from pathlib import Path
 
-__all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_text", "read_toml", "toml_problems"]
+__all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_text", "read_toml", "toml_problems",
+           "tracking_inputs", "is_input"]
 
 #: Deepest nesting of tables and arrays accepted (lvctl's formats need 4).
 MAX_DEPTH = 16
@@ -55,6 +56,40 @@ def toml_problems(data, *, max_depth: int = MAX_DEPTH) -> list[str]:
     return sorted(out)
 
 
+#: Files read by the running command (resolved paths), while :func:`tracking_inputs`
+#: is active: an output may not replace one of them (``lvctl.io.atomic_outputs``).
+_INPUTS: set[Path] | None = None
+
+
+class tracking_inputs:  # noqa: N801 - used as a context manager
+    """Record the files :func:`read_text` reads inside the block (one CLI command)."""
+
+    def __enter__(self) -> set[Path]:
+        global _INPUTS
+        self._old, _INPUTS = _INPUTS, set()
+        return _INPUTS
+
+    def __exit__(self, *exc) -> None:
+        global _INPUTS
+        _INPUTS = self._old
+
+
+def is_input(path: str | os.PathLike) -> bool:
+    """True when the running command read ``path`` (see :func:`tracking_inputs`)."""
+    if not _INPUTS:
+        return False
+    try:
+        return Path(path).resolve() in _INPUTS
+    except OSError:
+        return False
+
+
+def _is_fifo(p: Path) -> bool:
+    import stat
+
+    return stat.S_ISFIFO(p.stat().st_mode)
+
+
 def read_text(path: str | os.PathLike, *, what: str = "file") -> tuple[str | None, list[str]]:
     """Read a UTF-8 text file; return ``(text, problems)`` with ``text`` None on a problem.
 
@@ -70,7 +105,14 @@ def read_text(path: str | os.PathLike, *, what: str = "file") -> tuple[str | Non
         size = p.stat().st_size
         if size > MAX_FILE_BYTES:
             return None, [f"{size} bytes: larger than any {what} ({MAX_FILE_BYTES} bytes)"]
-        raw = p.read_bytes()
+        if p.exists() and not p.is_file() and not _is_fifo(p):
+            return None, [f"is not a regular file (a device?), not a {what}"]
+        with open(p, "rb") as fh:  # capped: a pipe or device has no size to check first
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        if _INPUTS is not None:
+            _INPUTS.add(p.resolve())
+        if len(raw) > MAX_FILE_BYTES:
+            return None, [f"more than {MAX_FILE_BYTES} bytes: larger than any {what}"]
     except FileNotFoundError:
         return None, ["no such file"]
     except OSError as exc:

@@ -214,8 +214,11 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
         vehicle = with_slosh_damping(vehicle, job.slosh_damping)
     traj = vehicle.nominal
     if traj is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")
-    t0, t1 = max(1.0, float(traj.t_s[0])), float(traj.t_s[-1])
+        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "
+                         "--trajectory pitch.csv, or write one into the vehicle file with "
+                         "lvctl optimise-pitch FILE --out pitch.csv --nominal-into FILE")
+    # lift-off to the end of the steered flight (Vehicle.controlled_end_s), within the trajectory
+    t0, t1 = max(1.0, float(traj.t_s[0])), min(float(traj.t_s[-1]), vehicle.controlled_end_s)
     if job.knots_t_s and not all(float(traj.t_s[0]) <= k <= t1 for k in job.knots_t_s):
         raise InputError(f"codesign: knots_t_s (--knots) {list(job.knots_t_s)} must lie in the "
                          f"trajectory of {vehicle.name}, {float(traj.t_s[0]):g}-{t1:g} s")

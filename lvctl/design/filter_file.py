@@ -102,8 +102,12 @@ class FilterSection:
             num, den = self.params["num"], self.params["den"]
             for nm, c in (("num", num), ("den", den)):
                 if (not isinstance(c, list) or not c or not all(
-                        isinstance(x, (int, float)) and math.isfinite(x) for x in c)):
+                        isinstance(x, (int, float)) and not isinstance(x, bool)
+                        and math.isfinite(x) for x in c)):
                     raise InputError(f"{where}.{nm} = {c!r}: need a list of finite numbers")
+            if len(den) - 1 > MAX_TF_ORDER:
+                raise InputError(f"{where}.den: order {len(den) - 1}, above {MAX_TF_ORDER} "
+                                 "(split the filter into sections)")
             if den[0] == 0 or len(num) > len(den):
                 raise InputError(f"{where}: den = {den!r} must have a non-zero leading "
                                  f"coefficient and num = {num!r} no higher degree")
@@ -243,9 +247,18 @@ def _num(d, key, where, *, positive=True):
     return float(v)
 
 
+#: Most sections in one channel and highest order of a ``tf`` section: beyond them the
+#: cascade's polynomials lose all precision (and no flight filter is that long).
+MAX_SECTIONS = 24
+MAX_TF_ORDER = 12
+
+
 def _sections(lst, where):
     if not isinstance(lst, list) or not all(isinstance(x, dict) for x in lst):
         raise InputError(f"{where} must be an array of tables ([[...]]), got {lst!r}")
+    if len(lst) > MAX_SECTIONS:
+        raise InputError(f"{where}: {len(lst)} sections, more than {MAX_SECTIONS} (no flight "
+                         "filter is that long; the cascade would lose all precision)")
     out = []
     for i, d in enumerate(lst):
         if "kind" not in d:

@@ -151,11 +151,14 @@ def filter_design_vehicle(vehicle, schedule, *, job: FilterJob | None = None,
     job = resolve_options(FilterJob, job, changes, where="filter-design")
     traj = vehicle.nominal
     if traj is None:
-        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory")
+        raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "
+                         "--trajectory pitch.csv, or write one into the vehicle file with "
+                         "lvctl optimise-pitch FILE --out pitch.csv --nominal-into FILE")
     ts = np.asarray(schedule.t_s, dtype=float)
     tt = np.asarray(traj.t_s, dtype=float)
     t0 = job.t_start_s if job.t_start_s is not None else max(float(ts[0]), float(tt[0]))
-    t1 = job.t_end_s if job.t_end_s is not None else min(float(ts[-1]), float(tt[-1]))
+    t1 = job.t_end_s if job.t_end_s is not None else min(float(ts[-1]), float(tt[-1]),
+                                                          vehicle.controlled_end_s)
     if not (tt[0] <= t0 < t1 <= tt[-1]):
         raise InputError(f"--t-start {t0:g} and --t-end {t1:g} s must satisfy {tt[0]:g} <= "
                          f"--t-start < --t-end <= {tt[-1]:g} s (the trajectory)")

@@ -9,6 +9,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from lvctl.core.toml import is_input
 from lvctl.errors import InputError
 
 __all__ = ["atomic_write", "atomic_write_dir", "atomic_outputs", "OutputSet"]
@@ -21,7 +22,8 @@ def _umask() -> int:
 
 
 @contextlib.contextmanager
-def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | None = "") -> Iterator:
+def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | None = "",
+                 replaces_input: bool = False) -> Iterator:
     """Open a temporary file beside ``path`` and move it into place on success.
 
     Parameters
@@ -32,6 +34,9 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
         Text or binary.
     newline : str or None
         Passed to :func:`open` in text mode ("" suits the csv module).
+    replaces_input : bool
+        Allow ``path`` to be a file the running command read (an in-place edit);
+        otherwise that is refused (see :func:`lvctl.core.toml.tracking_inputs`).
 
     Yields
     ------
@@ -39,8 +44,10 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
         Write to it; if the block raises, the destination is left untouched.
     """
     dest = Path(path)
-    if dest.is_dir():
-        raise InputError(f"{dest}: is a folder; a file name was expected")
+    _check_destination(dest)
+    if not replaces_input and is_input(dest):
+        raise InputError(f"{dest}: is also an input of this command; writing it would destroy "
+                         "the input (choose another output name)")
     dest.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
@@ -51,10 +58,25 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, dest)
+    except OSError as exc:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        if exc.filename is None:  # a full disk names no file: name the output
+            raise OSError(exc.errno, f"{exc.strerror} (writing)", str(dest)) from None
+        raise
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _check_destination(dest: Path) -> None:
+    """An output must be a file name: not a folder, not a device or other special file."""
+    if dest.is_dir():
+        raise InputError(f"{dest}: is a folder; a file name was expected")
+    if dest.exists() and not dest.is_file():
+        raise InputError(f"{dest}: is not a regular file (a device or pipe?); lvctl writes "
+                         "its outputs to files it can replace whole")
 
 
 @contextlib.contextmanager
@@ -100,7 +122,7 @@ class OutputSet:
     def __init__(self):
         self._staged: list[tuple[Path, Path]] = []
 
-    def path(self, dest: str | os.PathLike) -> Path:
+    def path(self, dest: str | os.PathLike, *, replaces_input: bool = False) -> Path:
         """A temporary path beside ``dest`` to write to; it becomes ``dest`` on commit.
 
         Raises
@@ -109,8 +131,10 @@ class OutputSet:
             ``dest`` is an existing folder (a file was asked for), or is asked twice.
         """
         d = Path(dest)
-        if d.is_dir():
-            raise InputError(f"{d}: is a folder; a file name was expected")
+        _check_destination(d)
+        if not replaces_input and is_input(d):
+            raise InputError(f"{d}: is also an input of this command; writing it would destroy "
+                             "the input (choose another output name)")
         if any(d.resolve() == s.resolve() for _, s in self._staged):
             raise InputError(f"{d}: asked for twice in one command")
         d.parent.mkdir(parents=True, exist_ok=True)
@@ -156,5 +180,10 @@ def atomic_outputs() -> Iterator[OutputSet]:
     try:
         yield staged
         staged.commit()
+    except OSError as exc:
+        if exc.filename is None:  # a full disk names no file: name the outputs
+            names = ", ".join(str(d) for _, d in staged._staged) or "the outputs"
+            raise OSError(exc.errno, f"{exc.strerror} (writing)", names) from None
+        raise
     finally:
         staged.cleanup()

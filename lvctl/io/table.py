@@ -15,6 +15,7 @@ the column and the line.
 from __future__ import annotations
 
 import csv
+import re
 import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
@@ -133,7 +134,7 @@ def read_table(
     header: list[str] | None = None
     rows: list[list[str]] = []
     lines: list[int] = []
-    for lineno, row in _rows(text):
+    for lineno, row in _rows(text, name):
         if header is None:
             first = row[0].strip() if row else ""
             if not row or first.startswith("#"):
@@ -173,6 +174,8 @@ def read_table(
         for i, row in enumerate(rows):
             cell = row[j].strip()
             try:
+                if not _NUMBER.match(cell):
+                    raise ValueError(cell)
                 v = float(cell)
             except ValueError:
                 raise InputError(
@@ -186,9 +189,24 @@ def read_table(
     return Table(columns=cols, meta=meta, path=name, lines=np.asarray(lines, dtype=int))
 
 
-def _rows(text: str) -> Iterable[tuple[int, list[str]]]:
+#: Longest line of a table accepted (the csv module's field limit).
+MAX_LINE_CHARS = 131072
+
+#: A number cell: ASCII decimal notation (no ``1_0``, no non-ASCII digits), or inf/nan
+#: (refused afterwards as not finite, with that message).
+_NUMBER = re.compile(r"[+-]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?|inf|infinity|nan)\Z",
+                     re.IGNORECASE | re.ASCII)
+
+
+def _rows(text: str, name: str) -> Iterable[tuple[int, list[str]]]:
     for i, line in enumerate(text.splitlines(), start=1):
-        yield i, next(csv.reader([line])) if line.strip() else []
+        if len(line) > MAX_LINE_CHARS:
+            raise InputError(f"{name}, line {i}: {len(line)} characters, longer than any "
+                             f"table line ({MAX_LINE_CHARS})")
+        try:
+            yield i, next(csv.reader([line])) if line.strip() else []
+        except csv.Error as exc:
+            raise InputError(f"{name}, line {i}: not a CSV line ({exc})") from None
 
 
 def write_table(

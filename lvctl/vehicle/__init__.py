@@ -3,7 +3,12 @@
 from lvctl.vehicle.io import dump_vehicle, load_vehicle, vehicle_from_mapping, vehicle_to_toml
 from lvctl.vehicle.modal_csv import read_modal_csv, write_modal_csv
 from lvctl.vehicle.mission import Mission, NominalTrajectory, Target
-from lvctl.vehicle.nominal_file import check_nominal_target, edit_nominal, write_nominal
+from lvctl.vehicle.nominal_file import (
+    check_nominal_target,
+    check_same_vehicle,
+    edit_nominal,
+    write_nominal,
+)
 from lvctl.vehicle.equipment import Actuator, LoadStation, RateBlend, Sensors, Slosh
 from lvctl.vehicle.schema import (
     Aero,
@@ -28,6 +33,7 @@ __all__ = [
     "write_nominal",
     "edit_nominal",
     "check_nominal_target",
+    "check_same_vehicle",
     "read_modal_csv",
     "write_modal_csv",
     "with_slosh_damping",

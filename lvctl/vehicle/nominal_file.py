@@ -165,6 +165,15 @@ def check_nominal_target(path: str | os.PathLike, vehicle: Vehicle | None = None
 def check_same_vehicle(found: Vehicle, expected: Vehicle, *, source: str) -> None:
     """Raise unless ``found`` is ``expected`` apart from the ``[nominal]`` table.
 
+    Parameters
+    ----------
+    found : Vehicle
+        The vehicle a file describes.
+    expected : Vehicle
+        The vehicle it should be.
+    source : str
+        How to name the file in the message.
+
     Raises
     ------
     VehicleError
@@ -210,6 +219,6 @@ def write_nominal(path: str | os.PathLike, nominal: Mapping[str, Sequence[float]
         See :func:`edit_nominal`.
     """
     text, edited = edit_nominal(path, nominal, comment=comment, vehicle=vehicle)
-    with atomic_write(path) as fh:
+    with atomic_write(path, replaces_input=True) as fh:
         fh.write(text)
     return edited

@@ -344,6 +344,9 @@ class Beam:
     def _check(self, path: str, problems: Problems) -> None:
         _same_length(self, ("x_m", "EI_Nm2", "EA_N"), path, problems)
         for i, bm in enumerate(self.mass):
+            if not any(m > 0.0 for m in bm.m_kg_per_m):
+                problems.add(f"{path}.mass[{i}].m_kg_per_m", "zero everywhere: a beam "
+                             "without mass has no modes", bm.m_kg_per_m)
             if len(bm.m_kg_per_m) != len(self.x_m):
                 problems.add(
                     f"{path}.mass[{i}].m_kg_per_m",

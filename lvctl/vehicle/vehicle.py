@@ -209,11 +209,22 @@ class Vehicle:
                                  f"{len(self.stages)})", self.mission.target_stage)
         yield target_stage
 
-        def names() -> None:
-            names = [ls.name for ls in self.load_stations]
+        def names(table: str) -> None:
+            names = [x.name for x in getattr(self, table)]
             for n in sorted({n for n in names if names.count(n) > 1}):
-                problems.add("load_stations", f"duplicate name {n!r}")
-        yield names
+                problems.add(table, f"duplicate name {n!r} (each names its own outputs)")
+            for i, n in enumerate(names):
+                if not n.strip():
+                    problems.add(f"{table}[{i}].name", "must not be empty", n)
+        yield lambda: names("load_stations")
+        yield lambda: names("slosh")
+
+        def massless_tanks() -> None:
+            for i, s in enumerate(_seq(self.slosh)):
+                if not any(m > 0.0 for m in s.mass_kg):
+                    problems.add(f"slosh[{i}].mass_kg", "zero at every time: a tank without "
+                                 "slosh mass (remove the table)", s.mass_kg)
+        yield massless_tanks
         yield from self._plausible(problems)
 
     def _plausible(self, problems: Problems):
@@ -283,6 +294,22 @@ class Vehicle:
     def t_end_s(self) -> float:
         """End of the last stage."""
         return self.stages[-1].t_end_s
+
+    @property
+    def controlled_end_s(self) -> float:
+        """End of the steered flight from lift-off: gimballed thrust without a gap.
+
+        The first burnout followed by a coast, or by a stage that does not gimbal
+        (``gimballed_fraction = 0``): where the pitch autopilot loses its actuator.
+        Autopilot schedules, filter designs and co-design span lift-off to here by
+        default (a rigid-body model with ``mu_beta = 0`` has no control to design).
+        """
+        t = 0.0
+        for st in self.stages:
+            if st.t_ignition_s > t + 1e-9 or not st.gimballed_fraction > 0.0:
+                break
+            t = float(st.t_burnout_s)
+        return t
 
     @property
     def liftoff_mass_kg(self) -> float:

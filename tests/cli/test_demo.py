@@ -100,9 +100,10 @@ def test_degraded_design_fails_the_demo_naming_the_step(tmp_path, capsys, monkey
         return r
 
     # the steps the sign-off needs (the schedule and stability steps fly the vehicle's
-    # nominal trajectory without the pitch-program step)
+    # nominal trajectory without the pitch-program step; the bundled vehicle gets its
+    # shipped design without needing one)
     monkeypatch.setattr(pipeline, "STEPS", (
-        ("vehicles", steps.vehicles), ("autopilot", steps.schedule),
+        ("vehicles", steps.vehicles), ("design", steps.design), ("autopilot", steps.schedule),
         ("bending filter (forward filter removed)", degraded_filter),
         ("stability", steps.stability)))
     out = tmp_path / "d"
@@ -119,3 +120,36 @@ def test_degraded_design_fails_the_demo_naming_the_step(tmp_path, capsys, monkey
     met = _requirements_met(tab)
     assert not met.all(), "without the bending filter some slice fails a requirement"
     assert np.array_equal(tab["meets"] == 1, met)
+
+
+def test_demo_on_a_vehicle_file_designs_its_own_and_skips_pogo_without_a_feed(tmp_path):
+    """No borrowed defaults: a vehicle file (here a copy of h1_class, five propulsion
+    segments, no [nominal]) is co-designed within the demo budget, never flown with the
+    Saturn design; without a feed file POGO is skipped with a note; the demo finishes."""
+    from lvctl import examples
+    from lvctl.cli._demo.steps.design import BUDGET_FAST
+    from lvctl.design.filter_file import read_filter
+
+    vfile = tmp_path / "my_launcher.toml"
+    vfile.write_text(examples.path("h1_class").read_text())
+    out = tmp_path / "demo"
+    with contextlib.redirect_stdout(io.StringIO()) as o, \
+            contextlib.redirect_stderr(io.StringIO()):
+        rc = cli(["demo", "--fast", "--vehicle", str(vfile), "--out", str(out)])
+    assert rc in (0, 1), o.getvalue()  # 1: the demo-budget design may miss a requirement
+    report = (out / "report.md").read_text()
+    assert "saturn_v_filter" not in report and "no design shipped with it" in report
+    ff = read_filter(out / "design" / "codesign_filter.toml")
+    assert ff.design["vehicle"] == "h1_class"
+    assert ff.design["slices"] == BUDGET_FAST["slices"]
+    flown = read_filter(out / "filters" / "bending_filter.toml")
+    assert flown.forward == ff.forward
+    assert dataclasses.replace(flown.schedule, where="") == \
+        dataclasses.replace(ff.schedule, where=""), "the demo flies the design it made"
+    # steered flight only: the schedule ends at the core stage's burnout (then a coast)
+    gains = read_table(out / "autopilot" / "gains.csv")
+    v = examples.load("h1_class")
+    assert abs(gains["time_s"][-1] - v.controlled_end_s) < 1e-6
+    assert abs(v.controlled_end_s - v.stages[2].t_burnout_s) < 1e-12
+    assert "POGO not checked" in report and not (out / "pogo").exists()
+    assert "POGO" in o.getvalue() and "not checked: no feed file" in o.getvalue()

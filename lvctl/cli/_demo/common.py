@@ -46,6 +46,7 @@ class Context:
     fast: bool = False
     products: dict = field(default_factory=dict)
     final: Path | None = None  #: where ``out`` lands when the demo finishes
+    feed: str | None = None  #: POGO feed-system file (``--feed``)
 
     def path(self, *parts: str) -> Path:
         """A path in the (temporary) output folder, its parent created."""

@@ -14,6 +14,7 @@ __all__ = ["run_demo", "STEPS"]
 STEPS = (
     ("vehicles", steps.vehicles),
     ("pitch program", steps.trajectory),
+    ("design", steps.design),
     ("autopilot", steps.schedule),
     ("bending filter", steps.bending_filter),
     ("stability", steps.stability),
@@ -24,7 +25,7 @@ STEPS = (
 
 
 def run_demo(out: str | Path, *, vehicle: str = "saturn_v_class", fast: bool = False,
-             progress: bool = True) -> list[StepResult]:
+             progress: bool = True, feed: str | None = None) -> list[StepResult]:
     """Run the whole pipeline into ``out``; return the step results.
 
     Parameters
@@ -37,11 +38,15 @@ def run_demo(out: str | Path, *, vehicle: str = "saturn_v_class", fast: bool = F
         Coarser grids (for tests).
     progress : bool
         Print a line per step with its time.
+    feed : str, optional
+        POGO feed-system file (default: the bundled one of a bundled vehicle; without
+        either, the POGO step is skipped with a note).
     """
     results: list[StepResult] = []
     t_all = time.perf_counter()
     with atomic_write_dir(out) as tmp:
-        ctx = Context(vehicle_name=vehicle, out=Path(tmp), fast=fast, final=Path(out))
+        ctx = Context(vehicle_name=vehicle, out=Path(tmp), fast=fast, final=Path(out),
+                      feed=feed)
         for i, (name, fn) in enumerate(STEPS, start=1):
             t0 = time.perf_counter()
             if progress:

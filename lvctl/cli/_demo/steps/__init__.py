@@ -1,5 +1,6 @@
 """The demo's steps, one module each."""
 
+from lvctl.cli._demo.steps.design import design
 from lvctl.cli._demo.steps.filter import bending_filter
 from lvctl.cli._demo.steps.loads import loads
 from lvctl.cli._demo.steps.pogo import pogo
@@ -9,5 +10,5 @@ from lvctl.cli._demo.steps.trajectory import trajectory
 from lvctl.cli._demo.steps.vehicles import vehicles
 from lvctl.cli._demo.steps.winds import winds
 
-__all__ = ["vehicles", "trajectory", "schedule", "bending_filter", "stability", "winds",
+__all__ = ["vehicles", "trajectory", "design", "schedule", "bending_filter", "stability", "winds",
            "loads", "pogo"]

@@ -9,14 +9,12 @@ __all__ = ["bending_filter"]
 
 def bending_filter(ctx: Context) -> StepResult:
     """Read the designed filter, implement it digitally, report its accuracy and plot it."""
-    from lvctl import examples
     from lvctl.filters import bilinear, difference_equation, digital_accuracy
-    from lvctl.design.filter_file import read_filter, write_filter
+    from lvctl.design.filter_file import write_filter
     from lvctl.plot.common import save_figure
     from lvctl.plot.filters import filter_bode_figure
 
-    path = examples.path("saturn_v_class").with_name(DESIGN_FILTER)
-    ff = read_filter(path)
+    ff = ctx.products["design_filter"]  # the vehicle's own design (step "design")
     dt = ff.sample_time_s or 0.025
     fwd = ff.forward_filter()
     fd = bilinear(fwd, dt)
@@ -28,12 +26,14 @@ def bending_filter(ctx: Context) -> StepResult:
     save_figure(filter_bode_figure(fwd, sample_time_s=dt), png)
     ctx.products["filter_file"] = ff
     design = ff.design or {}
+    where = (f"shipped as `lvctl/examples/{DESIGN_FILTER}` (the search takes minutes, "
+             "longer than this demo)" if ff.path.endswith(DESIGN_FILTER)
+             else "co-designed in the step above")
     lines = [
         f"Forward filter of {len(ff.forward)} sections "
         f"({', '.join(sec.kind for sec in ff.forward)}) and channel filters "
-        f"{sorted(ff.channels)}; designed across flight by `lvctl filter-design` "
-        f"({design.get('tool', 'lvctl')}), shipped as `lvctl/examples/{DESIGN_FILTER}` "
-        "(the search takes minutes, longer than this demo).",
+        f"{sorted(ff.channels)}; designed across flight ({design.get('tool', 'lvctl')}), "
+        f"{where}.",
         f"Digital implementation at {dt * 1e3:.0f} ms by the bilinear transform (Mori eq. 26): "
         f"order {len(de.a) - 1} difference equation; the digital response stays within 1 dB "
         f"and 5 deg of the continuous one up to {acc.band_hz:.2f} Hz (Mori: about "

@@ -13,9 +13,15 @@ def pogo(ctx: Context) -> StepResult:
     """Run ``lvctl pogo`` on the vehicle (bundled feed) into ``pogo/``."""
     from lvctl.cli import cmd_pogo
     from lvctl.io import read_table
+    from lvctl.pogo.vehicle_modes import bundled_feed_path
 
+    if ctx.feed is None and bundled_feed_path(ctx.vehicle_name) is None:
+        note = (f"No feed-system file for `{ctx.vehicle_name}`: POGO not checked (give "
+                "`lvctl demo --feed FEED.toml`; `lvctl pogo --help` describes the file).")
+        return StepResult(name="POGO", lines=(note,),
+                          summary=(("POGO", "not checked: no feed file (--feed)"),))
     out = ctx.path("pogo", "x").parent
-    args = argparse.Namespace(vehicle=ctx.vehicle_name, feed=None, out=str(out),
+    args = argparse.Namespace(vehicle=ctx.vehicle_name, feed=ctx.feed, out=str(out),
                               times=5 if ctx.fast else 9, map_times=4 if ctx.fast else 7,
                               map_bubbles=5 if ctx.fast else 13, no_plots=False,
                               shown_out=str((ctx.final or ctx.out) / "pogo"))

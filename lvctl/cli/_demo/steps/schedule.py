@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lvctl.cli._demo.common import DESIGN_FILTER, Context, StepResult
+from lvctl.cli._demo.common import Context, StepResult
 
 __all__ = ["schedule"]
 
@@ -16,9 +16,7 @@ def schedule(ctx: Context) -> StepResult:
     ``[schedule]`` table, ``lvctl codesign``); without one, drift-minimum at
     omega_c 0.8 rad/s, zeta_c 0.5.
     """
-    from lvctl import examples
     from lvctl.autopilot import design_schedule, rigid_coefficients
-    from lvctl.design.filter_file import read_filter
     from lvctl.plot.autopilot import plot_schedule
 
     v = ctx.products["vehicle"]
@@ -26,8 +24,8 @@ def schedule(ctx: Context) -> StepResult:
     src = traj if traj is not None else v.nominal
     t_tab = np.asarray(src.t_s, dtype=float)
     n = 40 if ctx.fast else 150
-    t = np.linspace(max(t_tab[0], 1.0), t_tab[-1], n)
-    tg = read_filter(examples.path("saturn_v_class").with_name(DESIGN_FILTER)).schedule
+    t = np.linspace(max(t_tab[0], 1.0), min(t_tab[-1], v.controlled_end_s), n)  # steered flight
+    tg = ctx.products["design_filter"].schedule  # the vehicle's own design (step "design")
     if tg is not None:
         law = tg.law
         sched = tg.design(v, t, trajectory=traj)

@@ -101,7 +101,7 @@ def _baffled(ctx: Context, v, t, traj):
     from lvctl.design.filter_file import read_filter
     from lvctl.vehicle import with_slosh_damping
 
-    if v.name != "saturn_v_class":
+    if not ctx.products.get("shipped_design"):  # designs shipped for the bundled vehicle only
         return None
     ff = read_filter(examples.path("saturn_v_class").with_name("saturn_v_filter_baffled.toml"))
     z = float(ff.design["slosh_damping"])

@@ -1,0 +1,122 @@
+"""Hostile inputs found by fuzzing the CLI (2026-12-17): each ends in exit 2 naming the input.
+
+Devices, endless streams, an output that is also an input, over-long CSV lines, number
+syntax beyond ASCII decimals, massless beams and tanks, duplicate names, filters too
+long to evaluate. None may end in a traceback, exit 70, or a destroyed file.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from pathlib import Path
+
+import pytest
+import tomli_w
+
+from lvctl import examples
+from lvctl.cli.main import main as cli
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _run(args, capsys):
+    rc = cli([str(a) for a in args])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "internal error" not in err, err
+    return rc, err
+
+
+@pytest.fixture(scope="module")
+def schedule_csv(tmp_path_factory):
+    p = tmp_path_factory.mktemp("g") / "g.csv"
+    assert cli(["schedule", "saturn_v_class", "--slices", "6", "--out", str(p)]) == 0
+    return p
+
+
+def _vehicle(tmp_path, change):
+    d = tomllib.loads(examples.path("saturn_v_class").read_text())
+    change(d)
+    p = tmp_path / "v.toml"
+    p.write_text(tomli_w.dumps(d))
+    return p
+
+
+def test_device_input_is_refused_not_read_forever(capsys, schedule_csv):
+    rc, err = _run(["stability", "saturn_v_class", "--schedule", "/dev/zero", "--slices", "2",
+                    "--report", "/tmp/never"], capsys)
+    assert rc == 2 and "/dev/zero: is not a regular file" in err, err
+
+
+def test_special_file_output_is_refused_and_left_alone(tmp_path, capsys):
+    """A device or pipe as --out (e.g. /dev/full) is refused: renaming over it would
+    replace it (a FIFO stands in for the device, so that a regression harms nothing)."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    rc, err = _run(["schedule", "saturn_v_class", "--slices", "4", "--out", fifo], capsys)
+    assert rc == 2 and f"{fifo}: is not a regular file" in err, err
+    assert not fifo.is_file() and fifo.exists(), "the pipe is still a pipe"
+
+
+def test_output_that_is_an_input_is_refused_and_the_input_kept(tmp_path, capsys):
+    f = tmp_path / "f.toml"
+    text = examples.path("saturn_v_class").with_name("saturn_v_filter.toml").read_text()
+    f.write_text(text)
+    rc, err = _run(["schedule", "saturn_v_class", "--slices", "4", "--targets", f,
+                    "--out", f], capsys)
+    assert rc == 2 and f"{f}: is also an input of this command" in err, err
+    assert f.read_text() == text
+
+
+@pytest.mark.parametrize("cell, why", [("1_0", "underscore separators are Python, not CSV"),
+                                       ("\uff11", "a full-width digit"),
+                                       ("0x1p3", "a hex float")])
+def test_number_cells_are_ascii_decimals(tmp_path, capsys, cell, why):
+    w = tmp_path / "w.csv"
+    w.write_text(f"altitude_m,wind_m_s\n0,{cell}\n1000,3\n2000,4\n", encoding="utf-8")
+    rc, err = _run(["wind", "split", w, "--out", tmp_path / "o"], capsys)
+    assert rc == 2 and f"{w}, line 2: column 'wind_m_s' has" in err, (why, err)
+
+
+def test_an_over_long_line_names_file_and_line(tmp_path, capsys, schedule_csv):
+    g = tmp_path / "g.csv"
+    g.write_text("# " + "x" * 200_000 + "\n" + schedule_csv.read_text())
+    rc, err = _run(["stability", "saturn_v_class", "--schedule", g, "--slices", "2",
+                    "--no-plots", "--report", tmp_path / "r"], capsys)
+    assert rc == 2 and f"{g}, line 1: 200002 characters" in err, err
+
+
+@pytest.mark.parametrize("change, field", [
+    (lambda d: [bm.update(m_kg_per_m=[0.0] * len(bm["m_kg_per_m"]))
+                for bm in d["structure"]["beam"]["mass"]],
+     "structure.beam.mass[0].m_kg_per_m: zero everywhere"),
+    (lambda d: d["slosh"][1].update(name=d["slosh"][0]["name"]), "slosh: duplicate name"),
+    (lambda d: d["slosh"][0].update(mass_kg=[0.0] * len(d["slosh"][0]["mass_kg"])),
+     "slosh[0].mass_kg: zero at every time"),
+    (lambda d: d["slosh"][1].update(name=" "), "slosh[1].name: must not be empty"),
+])
+def test_vehicles_that_crashed_the_analyses_are_refused_by_check(tmp_path, capsys, change,
+                                                                  field):
+    p = _vehicle(tmp_path, change)
+    rc, err = _run(["check", p], capsys)
+    assert rc == 2 and f"{p}: {field}" in err, err
+
+
+@pytest.mark.parametrize("edit, text", [
+    (lambda d: d.update(forward=d["forward"] * 40), "forward: 200 sections, more than 24"),
+    (lambda d: d.update(forward=[{"kind": "tf", "num": [1.0], "den": [1.0] * 60}]),
+     "forward[0].den: order 59, above 12"),
+    (lambda d: d.update(forward=[{"kind": "tf", "num": [True], "den": [True, True]}]),
+     "forward[0].num = [True]: need a list of finite numbers"),
+])
+def test_filters_too_long_or_not_numbers_are_refused(tmp_path, capsys, schedule_csv, edit,
+                                                     text):
+    src = examples.path("saturn_v_class").with_name("saturn_v_filter.toml")
+    d = tomllib.loads(src.read_text())
+    edit(d)
+    f = tmp_path / "f.toml"
+    f.write_text(tomli_w.dumps(d))
+    rc, err = _run(["stability", "saturn_v_class", "--schedule", schedule_csv, "--filter", f,
+                    "--slices", "2", "--no-plots", "--report", tmp_path / "r"], capsys)
+    assert rc == 2 and f"{f}: {text}" in err, err
+    assert not (tmp_path / "r").exists()
