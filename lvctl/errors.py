@@ -8,7 +8,14 @@ status.
 
 from __future__ import annotations
 
-__all__ = ["LvctlError", "VehicleError", "InputError", "SolveError"]
+import signal
+
+__all__ = ["LvctlError", "VehicleError", "InputError", "SolveError", "Terminated",
+           "note_signal", "clear_signals", "raise_if_signalled"]
+
+#: Signals noted by the command line's handlers (SIGINT 2, SIGTERM 15) since
+#: :func:`clear_signals`; read by code that calls a solver which swallows exceptions.
+_SIGNALS: list[int] = []
 
 
 class LvctlError(ValueError):
@@ -71,3 +78,38 @@ class SolveError(LvctlError):
         if worst_constraint is not None:
             parts.append(f"worst constraint: {worst_constraint}")
         super().__init__("; ".join(parts))
+
+
+class Terminated(BaseException):
+    """Raised in the main thread on SIGTERM so that cleanup runs as for Ctrl-C."""
+
+
+def note_signal(signum: int) -> None:
+    """Record that the signal ``signum`` arrived (called by the command line's handlers)."""
+    _SIGNALS.append(int(signum))
+
+
+def clear_signals() -> None:
+    """Forget the signals noted so far (at the start of a command)."""
+    _SIGNALS.clear()
+
+
+def raise_if_signalled() -> None:
+    """Re-raise an interrupt that a solver swallowed.
+
+    A solver that calls back into Python (CasADi's IPOPT interface) catches the
+    ``KeyboardInterrupt`` or :class:`Terminated` raised by a signal handler and reports a
+    failure instead. A caller about to raise :class:`SolveError` calls this first: after
+    SIGINT it raises ``KeyboardInterrupt``, after SIGTERM :class:`Terminated`.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        A SIGINT was noted.
+    Terminated
+        A SIGTERM was noted.
+    """
+    if signal.SIGTERM in _SIGNALS:
+        raise Terminated()
+    if signal.SIGINT in _SIGNALS:
+        raise KeyboardInterrupt()

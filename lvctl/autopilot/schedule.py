@@ -41,6 +41,23 @@ CSV_COLUMNS = {
     "drift_root_rad_s": "drift_root_rad_s",
 }
 DEFAULT_FIT = FitOptions()
+
+#: Plausible range of each column of a schedule CSV (the reader refuses values outside):
+#: a flight lasts less than 10^4 s; a gain above 10^3 (1 mrad of attitude error giving
+#: 1 rad of deflection, or the like for the rate and accelerometer gains) or a root
+#: faster than 10^4 rad/s is not a schedule but a corrupted or mistyped file.
+CSV_LIMITS = {
+    "time_s": (0.0, 1.0e4),
+    "a0": (-1.0e3, 1.0e3),
+    "a1_s": (-1.0e3, 1.0e3),
+    "g2_s2_per_m": (-1.0e3, 1.0e3),
+    "b0": (-1.0e3, 1.0e3),
+    "omega_c_rad_s": (math.ulp(0.0), 1.0e4),
+    "zeta_c": (math.ulp(0.0), 1.0 - 1e-16),
+    "omega_rad_s": (0.0, 1.0e4),
+    "zeta": (-1.0e3, 1.0e3),
+    "drift_root_rad_s": (-1.0e4, 1.0e4),
+}
 _FMT = "{:.17g}"  # 17 significant digits: every double reads back bit for bit
 
 
@@ -219,16 +236,13 @@ class GainSchedule:
         ------
         InputError
             Missing column, a non-numeric or non-finite cell, time not increasing,
-            a target out of range, or bad metadata; the message names the file,
-            line (row) and column.
+            a value outside its plausible range (``CSV_LIMITS``: times beyond
+            10^4 s, gains beyond 10^3, ...), or bad metadata; the message names the
+            file, line (row), column and value.
         """
         tab = read_table(path, required=["time_s", "a0", "a1_s", "g2_s2_per_m"])
         tab.require_increasing("time_s")
-        for col, lo, hi in (
-            ("omega_c_rad_s", math.ulp(0.0), math.inf),
-            ("zeta_c", math.ulp(0.0), 1.0 - 1e-16),
-            ("omega_rad_s", 0.0, math.inf),
-        ):
+        for col, (lo, hi) in CSV_LIMITS.items():
             if col in tab:
                 tab.require_range(col, lo=lo, hi=hi)
         law = tab.meta.get("law", "custom")

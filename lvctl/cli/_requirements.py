@@ -7,8 +7,10 @@ searches score a design against exactly what ``lvctl stability`` checks.
 from __future__ import annotations
 
 import argparse
+import re
 
 from lvctl.cli._types import real
+from lvctl.errors import InputError
 
 __all__ = ["add_requirement_args", "requirements_from_args"]
 
@@ -38,14 +40,39 @@ def add_requirement_args(p: argparse.ArgumentParser) -> None:
                         "below tolerance / 2 pi Hz are then not margins (0: strict)")
 
 
+#: The option of each :class:`Requirements` field set from the command line.
+_FLAGS = {"gain_margin_db": "--gm-db", "phase_margin_deg": "--pm-deg",
+          "mode_gain_db": "--mode-gain-db", "phase_window_deg": "--phase-window-deg",
+          "min_delay_margin_s": "--min-delay-margin-s", "min_disk_margin": "--min-disk-margin",
+          "drift_tolerance_rad_s": "--drift-tolerance-rad-s"}
+_FIELD_ERROR = re.compile(r"Requirements: (\w+)=.*? must be (?:finite and )?(.+)\Z", re.S)
+
+
 def requirements_from_args(args: argparse.Namespace):
-    """The :class:`lvctl.signoff.Requirements` of the parsed options."""
+    """The :class:`lvctl.signoff.Requirements` of the parsed options.
+
+    Raises
+    ------
+    lvctl.errors.InputError
+        A requirement out of range, named by its option and value
+        (``--pm-deg 1000: must be in (0, 180)``).
+    """
     from lvctl.signoff.requirements import Requirements
 
-    return Requirements(gain_margin_db=args.gm_db, phase_margin_deg=args.pm_deg,
-                        mode_gain_db=args.mode_gain_db,
-                        phase_window_deg=tuple(args.phase_window_deg),
-                        bending_policy=args.bending_policy, check_slosh=args.check_slosh,
-                        min_delay_margin_s=args.min_delay_margin_s,
-                        min_disk_margin=args.min_disk_margin,
-                        drift_tolerance_rad_s=args.drift_tolerance_rad_s)
+    try:
+        return Requirements(gain_margin_db=args.gm_db, phase_margin_deg=args.pm_deg,
+                            mode_gain_db=args.mode_gain_db,
+                            phase_window_deg=tuple(args.phase_window_deg),
+                            bending_policy=args.bending_policy, check_slosh=args.check_slosh,
+                            min_delay_margin_s=args.min_delay_margin_s,
+                            min_disk_margin=args.min_disk_margin,
+                            drift_tolerance_rad_s=args.drift_tolerance_rad_s)
+    except InputError as exc:  # the model names its field: name the option instead
+        m = _FIELD_ERROR.match(str(exc))
+        if m is None or m.group(1) not in _FLAGS:
+            raise
+        flag = _FLAGS[m.group(1)]
+        value = getattr(args, flag[2:].replace("-", "_"))
+        text = " ".join(f"{v:g}" for v in value) if isinstance(value, (list, tuple)) \
+            else f"{value:g}"
+        raise InputError(f"{flag} {text}: must be {m.group(2)}") from None

@@ -88,3 +88,8 @@ def output_folder(path, option: str) -> None:
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise InputError(f"{option} {p}: is a file; an output folder was expected")
+    for up in p.parents:
+        if up.exists():
+            if not up.is_dir():
+                raise InputError(f"{option} {p}: {up} is a file, not a folder")
+            break

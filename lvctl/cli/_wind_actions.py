@@ -19,6 +19,7 @@ from lvctl.env.wind.mori import band_statistics, mori_profile
 from lvctl.env.wind.profile import uniform_grid
 from lvctl.env.wind.spectrum import VonKarmanSpectrum
 from lvctl.env.wind.split import RawinsondeResponse, split_profile
+from lvctl.cli._types import output_folder
 from lvctl.core.limits import require_memory
 from lvctl.errors import InputError
 from lvctl.io.atomic import atomic_write_dir
@@ -67,7 +68,15 @@ def _vector_dir(folder: Path):
 
 
 def _split(args) -> int:
-    prof = read_profile(args.profile, azimuth_deg=args.azimuth_deg, step_m=args.step_m)
+    output_folder(args.out, "--out")
+    prof = read_profile(args.profile, azimuth_deg=args.azimuth_deg)
+    h0, h1 = float(prof.altitude_m[0]), float(prof.altitude_m[-1])
+    n = int(np.floor((h1 - h0) / args.step_m + 1e-9)) + 1
+    if n < 3:
+        raise InputError(f"{args.profile}: altitudes {h0:g}-{h1:g} m at --step-m "
+                         f"{args.step_m:g} give {n} point(s); the split needs at least 3 "
+                         f"(a longer profile, or --step-m at most {(h1 - h0) / 2:g})")
+    prof = prof.resample(step_m=args.step_m)
     res = split_profile(prof, response=RawinsondeResponse(args.averaging_m, args.shape))
     with atomic_write_dir(args.out) as tmp:
         write_profile(tmp / "unfiltered.csv", res.unfiltered)
@@ -81,6 +90,7 @@ def _split(args) -> int:
 def _ensemble(args) -> int:
     if args.n < 1:
         raise InputError(f"--n must be >= 1, got {args.n}")
+    output_folder(args.out, "--out")
     n_alt = (args.top_km - args.bottom_km) * 1000.0 / args.step_m + 1
     # the ensemble, its FFT work arrays and the CSV text: about 6 doubles a point
     require_memory(6 * 8.0 * args.n * max(n_alt, 1.0),

@@ -88,6 +88,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=SEED, default=0,
                    help="seed of the search (same seed, same design)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--time-budget-s", type=real(lo=0.0, lo_open=True),
+                   help="stop the search after this wall time and write the best design so "
+                        "far (Ctrl-C and SIGTERM also write it); continue with --start OUT")
     add_requirement_args(p)
     p.set_defaults(func=run)
 
@@ -108,7 +111,8 @@ def run(args: argparse.Namespace) -> int:
                              requirements=requirements_from_args(args), maxiter=args.maxiter,
                              popsize=args.popsize, seed=args.seed,
                              polish_evaluations=args.polish, design_slices=args.design_slices,
-                             refine_rounds=args.rounds, progress=not args.quiet)
+                             refine_rounds=args.rounds, progress=not args.quiet,
+                             time_budget_s=args.time_budget_s)
     job = CodesignJob(template=args.template, knots_t_s=tuple(args.knots) if args.knots else None,
                       omega_bounds_rad_s=tuple(args.omega_bounds),
                       zeta_bounds=tuple(args.zeta_bounds), zeta_per_knot=args.zeta_per_knot,
@@ -131,4 +135,9 @@ def run(args: argparse.Namespace) -> int:
           f"{r.stable.size}; {'meets' if d.meets else 'does NOT meet'} the requirements (on the "
           "design grid; sign off with lvctl stability)")
     print(f"  wrote {args.out} and {args.schedule_out}")
+    if r.stopped:
+        print(f"  the search stopped early ({r.stopped}): the files hold the best design so "
+              f"far; continue with --start {args.out}")
+    if r.interrupt is not None:
+        raise r.interrupt  # exit 130 / 143 once the best design is saved
     return 0 if d.meets else 1

@@ -35,12 +35,18 @@ from lvctl.cli._types import (
     time_window,
     trajectory_fits,
 )
+import dataclasses
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from lvctl.env.wind.profile import MAX_WIND_M_S
 from lvctl.errors import InputError
+from lvctl.vehicle.schema import Beam
+
+#: Most bending modes a vehicle file may keep (``structure.beam.n_modes``).
+MAX_MODES = next(f for f in dataclasses.fields(Beam) if f.name == "n_modes").metadata["max"]
 
 __all__ = ["register", "run"]
 
@@ -75,7 +81,9 @@ def register(subparsers) -> None:
                    help="filter file (lvctl-filter TOML, e.g. from lvctl codesign) flown "
                         "with the schedule")
     p.add_argument("--seed", type=SEED, default=1, help="seed of generated profiles")
-    p.add_argument("--sigma-m-s", type=real(lo=0.0), default=6.0, help="generated profiles: sigma")
+    p.add_argument("--sigma-m-s", type=real(lo=0.0, hi=MAX_WIND_M_S), default=6.0,
+                   help="generated profiles: sigma (m/s, at most the strongest credible "
+                        f"wind, {MAX_WIND_M_S:g})")
     p.add_argument("--length-m",
                    type=real(lo=0.0, lo_open=True), default=1500.0, help="generated profiles: L")
     p.add_argument("--t-start", type=real(),
@@ -84,7 +92,8 @@ def register(subparsers) -> None:
     p.add_argument("--dt", type=real(lo=0.0, lo_open=True), default=0.01, help="simulation step, s")
     p.add_argument("--ramp-s", type=real(lo=0.0), default=5.0,
                    help="fade the winds in over this time, left out of the peaks (s)")
-    p.add_argument("--n-modes", type=count(0, 100), help="bending modes kept")
+    p.add_argument("--n-modes", type=count(0, MAX_MODES),
+                   help=f"bending modes kept (0 to {MAX_MODES}, the vehicle file's limit)")
     p.add_argument("--scheduler", help="Dask scheduler address (default in-process)")
     p.add_argument("--chunk-size", type=count(1, 1_000_000), help="profiles per chunk")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
@@ -184,6 +193,10 @@ def run(args: argparse.Namespace) -> int:
     if n < 1 or n > 10_000_000:
         raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "
                          f"{n} steps (need 1 to 10000000)")
+    if args.ramp_s >= n * args.dt:
+        raise InputError(f"--ramp-s {args.ramp_s:g} s is not shorter than the loads window "
+                         f"--t-start {t0:g} to --t-end {t1:g} s ({n * args.dt:g} s): the "
+                         "peaks leave the ramp out, so nothing would be measured")
     model = load_model(vehicle, gains=gains, filters=filters, t_span=(t0, t0 + n * args.dt),
                        trajectory=traj if args.trajectory is not None else None,
                        dt_s=args.dt, n_modes=args.n_modes)

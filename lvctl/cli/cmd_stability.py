@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, output_folder, real, trajectory_fits
+from lvctl.cli._types import count, output_folder, real, time_window, trajectory_fits
 import sys
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -119,11 +119,11 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "
                          "--trajectory (lvctl optimise-pitch writes one)")
     tt = np.asarray(traj.t_s, dtype=float)
-    t0 = args.t_start if args.t_start is not None else max(sched.t_s[0], tt[0])
-    t1 = args.t_end if args.t_end is not None else min(sched.t_s[-1], tt[-1])
-    if args.slices < 1 or not t1 >= t0 or t0 < tt[0] or t1 > tt[-1]:
-        raise InputError(f"need --slices >= 1 and {tt[0]:g} <= --t-start <= --t-end <= "
-                         f"{tt[-1]:g} s (got {args.slices}, {t0}, {t1})")
+    t0, t1 = time_window(args, float(tt[0]), float(tt[-1]),
+                         start=max(float(sched.t_s[0]), float(tt[0])),
+                         end=min(float(sched.t_s[-1]), float(tt[-1])),
+                         what=f"the trajectory {args.trajectory}" if args.trajectory
+                         else f"the nominal trajectory of {vehicle.name}")
     sched.require_covers(t0, t1, args.schedule)
     t = np.linspace(t0, t1, args.slices) if args.slices > 1 else np.array([t0])
     spec = SignoffSpec(requirements=requirements_from_args(args))

@@ -17,6 +17,7 @@ import argparse
 import sys
 
 from lvctl.cli._types import SEED, count, real
+from lvctl.env.wind.profile import MAX_WIND_M_S
 from pathlib import Path
 
 __all__ = ["register", "run"]
@@ -62,7 +63,8 @@ def register(subparsers) -> None:
     e = sub.add_parser("ensemble", help="generate a seeded random ensemble with a target PSD")
     e.add_argument("--n", type=count(1, 1_000_000), default=1000, help="number of profiles")
     e.add_argument("--seed", type=SEED, default=1, help="seed (same seed, same ensemble)")
-    e.add_argument("--sigma-m-s", type=real(lo=0.0), default=2.0, help="von Karman sigma")
+    e.add_argument("--sigma-m-s", type=real(lo=0.0, hi=MAX_WIND_M_S), default=2.0,
+                   help=f"von Karman sigma (m/s, at most {MAX_WIND_M_S:g})")
     e.add_argument("--length-m",
                    type=real(lo=0.0, lo_open=True), default=500.0, help="von Karman scale L")
     e.add_argument("--shape", choices=("von-karman", "dryden"), default="von-karman",

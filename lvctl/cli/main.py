@@ -23,17 +23,13 @@ import traceback
 from collections.abc import Sequence
 
 from lvctl.core.toml import tracking_inputs
-from lvctl.errors import LvctlError, SolveError
+from lvctl.errors import LvctlError, SolveError, Terminated, clear_signals, note_signal
 
 __all__ = ["main", "build_parser", "Terminated", "EXIT_CODES"]
 
 #: Exit codes of the ``lvctl`` command.
 EXIT_CODES = {"ok": 0, "requirement failed": 1, "bad input": 2, "solver failed": 3,
               "internal error": 70, "interrupted": 130, "terminated": 143}
-
-
-class Terminated(BaseException):
-    """Raised in the main thread on SIGTERM so that cleanup runs as for Ctrl-C."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -65,7 +61,23 @@ def _os_message(exc: OSError) -> str:
 
 
 def _on_sigterm(signum, frame):  # pragma: no cover - exercised in a subprocess test
+    note_signal(signum)  # a solver that swallows the exception re-raises it (errors.py)
     raise Terminated()
+
+
+def _on_sigint(signum, frame):  # pragma: no cover - exercised in a subprocess test
+    note_signal(signum)
+    raise KeyboardInterrupt()
+
+
+def _install(signum, handler, *, only_if=None):
+    """Install ``handler`` for ``signum``; return the old handler (None: left alone)."""
+    try:
+        if only_if is not None and signal.getsignal(signum) is not only_if:
+            return None  # e.g. SIGINT ignored (a background job): keep it ignored
+        return signal.signal(signum, handler)
+    except ValueError:  # not the main thread: leave the signal alone
+        return None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -76,11 +88,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return 2
     name = f"lvctl {args.command}"
-    old = None
-    try:
-        old = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: leave SIGTERM alone
-        old = None
+    clear_signals()
+    old = {signal.SIGTERM: _install(signal.SIGTERM, _on_sigterm),
+           signal.SIGINT: _install(signal.SIGINT, _on_sigint,
+                                   only_if=signal.default_int_handler)}
     try:
         with tracking_inputs():  # an output may not replace a file the command read
             return int(args.func(args) or 0)
@@ -112,8 +123,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                  "traceback"), file=sys.stderr)
         return 70
     finally:
-        if old is not None:
-            signal.signal(signal.SIGTERM, old)
+        for signum, handler in old.items():
+            if handler is not None:
+                signal.signal(signum, handler)
 
 
 if __name__ == "__main__":  # pragma: no cover

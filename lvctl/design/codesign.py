@@ -25,7 +25,10 @@ Jang et al. (Ares-I bending-filter optimisation over slices and dispersions).
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import sys
+import time
 
 import numpy as np
 import scipy.optimize
@@ -243,9 +246,7 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
                            **changes)
     o = prob.options
     margin_target, lag_weight, seed = o.margin_target, o.lag_weight, o.seed
-    popsize, polish_evaluations, progress = o.popsize, o.polish_evaluations, o.progress
-    design_slices, refine_rounds, add_per_round, x0 = (o.design_slices, o.refine_rounds,
-                                                       o.add_per_round, o.x0)
+    popsize, progress, design_slices, x0 = o.popsize, o.progress, o.design_slices, o.x0
     n_t = prob.t.size
     if design_slices is None or int(design_slices) >= n_t:
         active = np.arange(prob.n_loops)
@@ -253,16 +254,27 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
         k = np.unique(np.round(np.linspace(0, n_t - 1, int(design_slices))).astype(int))
         active = np.concatenate([k + j * n_t for j in range(len(prob.dispersions))])
     n_eval = 0
+    t_start = time.perf_counter()
+    best = {"x": None, "f": math.inf}
+    # the loops searched on (the rounds add to them) and the best point on them so far
+    state = {"active": active, "best": best}
 
     def objective(u):
         nonlocal n_eval
         n_eval += 1
         try:
-            per, _ = prob.evaluate(u, active)
+            per, _ = prob.evaluate(u, state["active"])
         except (InfeasibleDesignError, np.linalg.LinAlgError):
             return 10.0
-        return -min(float(per.min()), margin_target) + lag_weight * max(prob.lag_deg(u),
-                                                                        0.0) / 90.0
+        f = -min(float(per.min()), margin_target) + lag_weight * max(prob.lag_deg(u),
+                                                                     0.0) / 90.0
+        if f < best["f"]:
+            best.update(x=np.array(u, dtype=float), f=f)
+        return f
+
+    def over_budget() -> bool:
+        return (o.time_budget_s is not None
+                and time.perf_counter() - t_start > float(o.time_budget_s))
 
     bounds = prob.bounds()
     lo, hi = np.array(bounds).T
@@ -282,14 +294,53 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
         nonlocal gen
         gen += 1
         if progress:
-            print(f"  codesign generation {gen}: {n_eval} evaluations, best objective "
-                  f"{objective(xk):+.4f} on {active.size} loops", file=sys.stderr, flush=True)
+            took = time.perf_counter() - t_start
+            left = took / gen * (int(o.maxiter) - gen)
+            print(f"  codesign generation {gen}/{int(o.maxiter)}: {n_eval} evaluations, best "
+                  f"objective {best['f']:+.4f} on {state['active'].size} loops; {took:.0f} s, "
+                  f"about {left:.0f} s of search left (then polishing)", file=sys.stderr,
+                  flush=True)
+        return over_budget()  # True stops the search
 
-    res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(o.maxiter),
-                                                popsize=int(popsize), seed=seed, tol=1e-8,
-                                                polish=False, init=init, callback=callback)
-    x, fx = res.x, res.fun
+    try:
+        res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(o.maxiter),
+                                                    popsize=int(popsize), seed=seed, tol=1e-8,
+                                                    polish=False, init=init,
+                                                    callback=callback)
+        x, fx = res.x, res.fun
+        x, fx = _polish_and_refine(prob, objective, x, fx, state, lo, hi, bounds, o,
+                                   over_budget)
+    except (KeyboardInterrupt, SystemExit) as exc:
+        return _stopped(prob, best, n_eval, "interrupted", exc)
+    except BaseException as exc:  # SIGTERM arrives as the CLI's Terminated
+        if isinstance(exc, Exception) or best["x"] is None:
+            raise
+        return _stopped(prob, best, n_eval, "interrupted", exc)
+    if over_budget():
+        return dataclasses.replace(prob.result(x, n_evaluations=n_eval), stopped="time budget")
+    return prob.result(x, n_evaluations=n_eval)
+
+
+def _stopped(prob, best, n_eval, why, exc) -> CodesignResult:
+    """The best point so far, marked as stopped (``interrupt`` carries ``exc``)."""
+    if best["x"] is None:
+        raise exc
+    return dataclasses.replace(prob.result(best["x"], n_evaluations=n_eval), stopped=why,
+                               interrupt=exc)
+
+
+def _polish_and_refine(prob, objective, x, fx, state, lo, hi, bounds, o, over_budget):
+    """Nelder-Mead polish and the outer-approximation rounds (skipped past the budget).
+
+    ``state["active"]`` holds the loops ``objective`` evaluates; the rounds add to it.
+    """
+    active = state["active"]
+    polish_evaluations, refine_rounds, progress = (o.polish_evaluations, o.refine_rounds,
+                                                   o.progress)
+    margin_target, add_per_round = o.margin_target, o.add_per_round
     for rnd in range(int(refine_rounds) + 1):
+        if over_budget():
+            break
         if polish_evaluations:
             # the objective is a max-min (non-smooth): a derivative-free local search
             x = np.clip(x, lo, hi)  # a start outside the bounds (e.g. --start) is moved in
@@ -313,11 +364,13 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
             break
         add = bad[np.argsort(per[bad])][:max(1, int(add_per_round))]
         active = np.union1d(active, add)
+        state["active"] = active
+        state["best"].update(x=np.array(x, dtype=float), f=math.inf)  # scores on new loops
         fx = objective(x)
         if progress:
             print(f"  codesign round {rnd + 1}: added {add.size} loops (worst {per.min():+.3f} "
                   f"on the full grid), {active.size} active", file=sys.stderr, flush=True)
-    return prob.result(x, n_evaluations=n_eval)
+    return x, fx
 
 
 def _simplex(x, lo, hi, frac: float = 0.03):

@@ -269,6 +269,8 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
               "template_params": {k: float(v) for k, v in r.filter_params.items()}}
     if job.slosh_damping is not None:
         design["slosh_damping"] = float(job.slosh_damping)
+    if r.stopped:  # the best point when the search stopped early (continue with --start)
+        design["stopped"] = r.stopped
     if blend is not None:
         design["blend_error"] = float(job.blend_error)
     ff = FilterFile(name=f"{vehicle.name}_bending_filter", forward=tpl.sections(r.filter_params),

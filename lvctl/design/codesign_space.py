@@ -119,6 +119,12 @@ class CodesignResult:
     slack_per_loop : ndarray
     stable : ndarray of bool
     n_evaluations : int
+    stopped : str
+        Empty when the search ran its budget of generations; else why it stopped early
+        (``"time budget"``, ``"interrupted"``): the result is the best point found so far.
+    interrupt : BaseException or None
+        The interrupt (Ctrl-C, SIGTERM) that stopped the search, for the caller to
+        re-raise once the best design is saved.
     """
 
     knots_t_s: np.ndarray
@@ -132,6 +138,8 @@ class CodesignResult:
     slack_per_loop: np.ndarray
     stable: np.ndarray
     n_evaluations: int
+    stopped: str = ""
+    interrupt: BaseException | None = None
 
     def omega_rule(self):
         """``omega_c(t)``: linear between the knots, constant outside."""

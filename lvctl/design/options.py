@@ -74,7 +74,12 @@ class CodesignOptions:
         ``add_per_round`` loops worse than the design grid's worst, polish again;
         repeat up to ``refine_rounds`` times. The result is scored on every slice.
     progress : bool
-        Print the best objective after each generation (to stderr).
+        Print the best objective after each generation (to stderr), with the time
+        taken and an estimate of the time left.
+    time_budget_s : float, optional
+        Stop the search (after the generation running, before polishing) once this
+        much wall time has passed; the result is the best point so far and says so
+        (``CodesignResult.stopped``).
     """
 
     law: str = "drift-minimum"
@@ -95,8 +100,11 @@ class CodesignOptions:
     refine_rounds: int = 0
     add_per_round: int = 6
     progress: bool = False
+    time_budget_s: float | None = None
 
     def __post_init__(self):
+        if self.time_budget_s is not None:
+            require_real("codesign", "time_budget_s", self.time_budget_s, lo=0.0, strict=True)
         if self.requirements is None:
             object.__setattr__(self, "requirements", Requirements())
         if self.dispersions is None:

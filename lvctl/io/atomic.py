@@ -48,7 +48,7 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
     if not replaces_input and is_input(dest):
         raise InputError(f"{dest}: is also an input of this command; writing it would destroy "
                          "the input (choose another output name)")
-    dest.parent.mkdir(parents=True, exist_ok=True)
+    _make_parent(dest)
     fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
     os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual file mode
     try:
@@ -68,6 +68,16 @@ def atomic_write(path: str | os.PathLike, *, mode: str = "w", newline: str | Non
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _make_parent(dest: Path) -> None:
+    """Create the folder of ``dest``; a file where a folder of its path should be is named."""
+    for up in dest.parents:
+        if up.exists():
+            if not up.is_dir():
+                raise InputError(f"{dest}: {up} is a file, not a folder")
+            break
+    dest.parent.mkdir(parents=True, exist_ok=True)
 
 
 def _check_destination(dest: Path) -> None:
@@ -98,7 +108,9 @@ def atomic_write_dir(path: str | os.PathLike) -> Iterator[Path]:
         The temporary folder to write into.
     """
     dest = Path(path)
-    dest.parent.mkdir(parents=True, exist_ok=True)
+    if dest.exists() and not dest.is_dir():
+        raise InputError(f"{dest}: is a file; an output folder was expected")
+    _make_parent(dest)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     os.chmod(tmp, 0o777 & ~_umask())
     try:
@@ -137,7 +149,7 @@ class OutputSet:
                              "the input (choose another output name)")
         if any(d.resolve() == s.resolve() for _, s in self._staged):
             raise InputError(f"{d}: asked for twice in one command")
-        d.parent.mkdir(parents=True, exist_ok=True)
+        _make_parent(d)
         fd, tmp = tempfile.mkstemp(prefix=f".{d.name}.", suffix=".part" + d.suffix,
                                    dir=d.parent)
         os.close(fd)

@@ -122,8 +122,9 @@ def read_table(
     Raises
     ------
     InputError
-        Missing file or column, a cell that is not a finite number (unit strings
-        such as ``"12 m/s"`` included), ragged rows, too few rows.
+        Missing file or column, a header column without a name, a cell that is not
+        a finite number (unit strings such as ``"12 m/s"`` included), ragged rows,
+        too few rows.
     """
     p = Path(path)
     name = str(p)
@@ -132,6 +133,7 @@ def read_table(
         raise InputError(f"{name}: {problems[0]}")
     meta: dict[str, str] = {}
     header: list[str] | None = None
+    header_line = 0
     rows: list[list[str]] = []
     lines: list[int] = []
     for lineno, row in _rows(text, name):
@@ -144,6 +146,7 @@ def read_table(
                     meta[k.strip()] = v.strip()
                 continue
             header = [h.strip() for h in row]
+            header_line = lineno
             continue
         if not row or all(not c.strip() for c in row):
             continue
@@ -157,6 +160,10 @@ def read_table(
         lines.append(lineno)
     if header is None:
         raise InputError(f"{name}: no header line")
+    if "" in header:
+        j = header.index("")
+        raise InputError(f"{name}, line {header_line}: header column {j + 1} of {len(header)} "
+                         "has no name (a trailing or doubled ',' in the header?)")
     dup = sorted({h for h in header if header.count(h) > 1})
     if dup:
         raise InputError(f"{name}: duplicate column(s) {dup}")

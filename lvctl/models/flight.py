@@ -116,8 +116,10 @@ class TrajectoryTable:
 def read_trajectory(path) -> TrajectoryTable:
     """Read a trajectory CSV: ``time_s, altitude_m, speed_m_s`` (+ gamma_deg, mach, q_Pa).
 
-    Rows with zero speed (on the pad) are dropped; repeated times (phase joints)
-    keep the later row.
+    Rows with zero speed (on the pad) are dropped; a repeated time is a phase joint
+    (``optimise-pitch`` writes both sides of a staging) and keeps the later row,
+    wherever it lies (a duplicated last row included). Time may repeat but never
+    decrease.
 
     Parameters
     ----------
@@ -127,7 +129,8 @@ def read_trajectory(path) -> TrajectoryTable:
     Raises
     ------
     InputError
-        Missing columns, non-numeric cells, non-increasing time (file, column and line).
+        Missing columns, non-numeric cells, decreasing time, values out of range, fewer
+        than two moving rows (file, column and line).
     """
     tab = read_table(path, required=("time_s", "altitude_m", "speed_m_s"), min_rows=2)
     t = tab["time_s"]

@@ -25,7 +25,7 @@ import time
 import casadi as ca
 import numpy as np
 
-from lvctl.errors import SolveError
+from lvctl.errors import SolveError, raise_if_signalled
 from lvctl.trajectory.kernels import shooting_kernels
 from lvctl.trajectory.phases import TIME_NAMES, state_scale
 
@@ -47,6 +47,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     ------
     lvctl.SolveError
         IPOPT failed: its ``return_status``, iterations and the worst constraint.
+    KeyboardInterrupt, lvctl.errors.Terminated
+        A SIGINT or SIGTERM noted by :func:`lvctl.errors.note_signal` ended the solve
+        (IPOPT reports it as ``NonIpopt_Exception_Thrown``).
     """
     t_build = time.perf_counter()
     opti = ca.Opti()
@@ -203,6 +206,7 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         try:
             sol = opti.solve()
         except RuntimeError:
+            raise_if_signalled()  # IPOPT ends a solve a signal interrupted as a failure
             stats = opti.stats()
             raise SolveError("ascent optimisation failed",
                              status=str(stats.get("return_status")),
@@ -213,6 +217,7 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         t_ipopt += float(stats.get("t_wall_total", float("nan")))
         status = str(stats.get("return_status"))
         if status not in _OK:
+            raise_if_signalled()
             raise SolveError("ascent optimisation failed", status=status, iterations=iters,
                              worst_constraint=_worst(sol.value, groups))
         q_new = float(np.max(sol.value(Y[0, :])))

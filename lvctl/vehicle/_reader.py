@@ -12,10 +12,22 @@ import dataclasses
 import math
 import types
 import typing
+import unicodedata
 from collections.abc import Mapping
 from typing import Any, Union
 
-__all__ = ["Problems", "read_dataclass", "to_mapping", "fmt_value", "is_partial"]
+__all__ = ["Problems", "read_dataclass", "to_mapping", "fmt_value", "is_partial",
+           "text_problem", "MAX_NAME_CHARS", "MAX_TEXT_CHARS"]
+
+#: Longest name accepted (vehicle, stage, tank, mode, load station), characters: a name
+#: labels a table column, a plot legend and a one-line summary; 200 is a sentence.
+MAX_NAME_CHARS = 200
+#: Longest free text accepted (a description, a path), characters: a page of text.
+MAX_TEXT_CHARS = 4000
+#: Unicode categories refused in names: control characters (NUL, newline, escape),
+#: format characters (the bidirectional overrides that make a name print reversed,
+#: zero-width characters) and line / paragraph separators.
+_HIDDEN = ("Cc", "Cf", "Zl", "Zp", "Cs")
 
 
 class Problems(list):
@@ -124,6 +136,25 @@ def _unwrap_optional(tp: Any) -> tuple[Any, bool]:
     return tp, False
 
 
+def text_problem(value: str, *, max_chars: int = MAX_NAME_CHARS,
+                 multiline: bool = False) -> str | None:
+    """What is wrong with a name or text (``None``: nothing).
+
+    A name is one printable line of at most ``max_chars`` characters; a ``multiline``
+    text may also hold newlines and tabs.
+    """
+    if len(value) > max_chars:
+        return f"{len(value)} characters, more than {max_chars}"
+    for i, ch in enumerate(value):
+        if multiline and ch in "\n\t":
+            continue
+        if unicodedata.category(ch) in _HIDDEN:
+            what = unicodedata.name(ch, "a control character")
+            return (f"character {i + 1} is U+{ord(ch):04X} ({what}), which does not print"
+                    + ("" if multiline else ": a name is one line of printable text"))
+    return None
+
+
 def _number(value: object, path: str, problems: Problems, meta: Mapping) -> float | None:
     if isinstance(value, bool) or not isinstance(value, int | float):
         kind = "a string" if isinstance(value, str) else type(value).__name__
@@ -163,6 +194,10 @@ def _read(value: object, tp: Any, path: str, problems: Problems, meta: Mapping) 
         choices = meta.get("choices")
         if choices and value not in choices:
             problems.add(path, f"must be one of {list(choices)}", value)
+        bad = text_problem(value, max_chars=meta.get("max_chars", MAX_NAME_CHARS),
+                           multiline=bool(meta.get("multiline")))
+        if bad:
+            problems.add(path, bad, value)
         return value
     if tp is bool:
         if not isinstance(value, bool):

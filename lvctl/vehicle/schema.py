@@ -19,7 +19,7 @@ from functools import cached_property
 
 import numpy as np
 
-from lvctl.vehicle._reader import Problems, fmt_value
+from lvctl.vehicle._reader import MAX_TEXT_CHARS, Problems, fmt_value
 
 __all__ = [
     "Geometry",
@@ -398,7 +398,7 @@ class Structure:
 
     beam: Beam | None = _opt()
     modes: tuple[ModeTable, ...] | None = _opt()
-    modes_csv: str | None = _opt()
+    modes_csv: str | None = _opt(max_chars=MAX_TEXT_CHARS)
 
     def _check(self, path: str, problems: Problems) -> None:
         given = [k for k in ("beam", "modes", "modes_csv") if getattr(self, k) is not None]

@@ -6,9 +6,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lvctl.vehicle._reader import Problems, fmt_value, is_partial
+from lvctl.vehicle._reader import MAX_TEXT_CHARS, Problems, fmt_value, is_partial
 from lvctl.vehicle.mission import Mission, NominalTrajectory
 from lvctl.vehicle.equipment import Actuator, LoadStation, Sensors, Slosh
+from lvctl.vehicle.plausible import plausible_checks
 from lvctl.vehicle.schema import (
     G0_M_S2,
     Aero,
@@ -115,7 +116,8 @@ class Vehicle:
     aero: Aero = field(metadata={})
     actuator: Actuator = field(metadata={})
     sensors: Sensors = field(metadata={})
-    description: str = ""
+    description: str = field(default="", metadata={"max_chars": MAX_TEXT_CHARS,
+                                                   "multiline": True})
     schema_version: int = field(default=1, metadata={"min": 1, "max": 1})
     structure: Structure | None = None
     slosh: tuple[Slosh, ...] = field(default=(), metadata={"allow_empty": True})
@@ -251,7 +253,13 @@ class Vehicle:
                     else float(np.interp(0.0, first.throttle.t_s, first.throttle.fraction)))
             m0 = float(first.mass.mass_kg[0])
             tw = thrust * frac / (m0 * G0_M_S2) if m0 > 0 else float("inf")
-            if tw < 1.0:
+            if tw < 1.0 and frac < 1.0 and thrust / (m0 * G0_M_S2) >= 1.0:
+                # the engines would lift it at full thrust: the throttle is the culprit
+                problems.add("stages[0].throttle.fraction[0]", f"thrust-to-weight at lift-off "
+                             f"is {tw:.3f} at this throttle (mass {m0:.6g} kg, thrust "
+                             f"{thrust:.6g} N at full throttle): the vehicle does not lift "
+                             "off", frac)
+            elif tw < 1.0:
                 problems.add("stages[0].thrust_sl_N", f"thrust-to-weight at lift-off is "
                              f"{tw:.3f} (mass {m0:.6g} kg): the vehicle does not "
                              "lift off", thrust)
@@ -288,6 +296,7 @@ class Vehicle:
         for i, st in enumerate(_seq(self.stages)):
             yield lambda i=i, st=st: burnout(i, st)
         yield actuator
+        yield from plausible_checks(self, problems)
 
     # ------------------------------------------------------------- properties
     @property
@@ -386,7 +395,8 @@ class Vehicle:
 
     def summary(self) -> str:
         """A short text summary: stages, lift-off mass, thrust-to-weight, burn times."""
-        lines = [f"vehicle {self.name}: {self.description}".rstrip(": ")]
+        text = " ".join(self.description.split())  # a multi-line description on one line
+        lines = [f"vehicle {self.name}: {text}".rstrip(": ")]
         g = self.geometry
         lines.append(
             f"  length {g.length_m:.2f} m, diameter {g.diameter_m:.2f} m, "

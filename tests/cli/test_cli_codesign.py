@@ -128,3 +128,56 @@ def test_codesign_and_filter_design_fly_trajectory(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(bad) in err and "beyond the powered flight" in err, err
     assert not (tmp_path / "x.toml").exists()
+
+
+_SMALL = ["--slices", "4", "--design-slices", "2", "--no-dispersions", "--knots", "1", "150",
+          "--schedule-slices", "8"]
+
+
+def test_time_budget_writes_the_best_design_so_far(tmp_path, capsys):
+    out, gains = tmp_path / "f.toml", tmp_path / "g.csv"
+    rc = cli(["codesign", "saturn_v_class", "--out", str(out), "--schedule-out", str(gains),
+              *_SMALL, "--maxiter", "50", "--popsize", "2", "--time-budget-s", "0.01"])
+    cap = capsys.readouterr()
+    assert rc in (0, 1), cap.err
+    ff = read_filter(out)
+    assert ff.design["stopped"] == "time budget"
+    # stopped right after the first generation (0.01 s is less than one): no polish, no
+    # second generation, the evaluations those of generation 1
+    import re
+
+    n1 = int(re.search(r"generation 1/50: (\d+) evaluations", cap.err).group(1))
+    assert ff.design["evaluations"] == n1 and "generation 2/50" not in cap.err, cap.err
+    assert "s of search left" in cap.err
+    assert f"continue with --start {out}" in cap.out
+
+
+def test_ctrl_c_writes_the_best_design_so_far_and_exits_130(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = Path(sys.executable).with_name("lvctl")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "lvctl.cli.main"]
+    out, gains = tmp_path / "f.toml", tmp_path / "g.csv"
+    proc = subprocess.Popen(cmd + ["codesign", "saturn_v_class", "--out", str(out),
+                                   "--schedule-out", str(gains), *_SMALL, "--maxiter", "500",
+                                   "--popsize", "2"],
+                            env=dict(os.environ, OPENBLAS_NUM_THREADS="1", PYTHONUNBUFFERED="1"),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in proc.stderr:  # interrupt once a generation has been searched
+        seen.append(line)
+        if "codesign generation 1/" in line:
+            proc.send_signal(signal.SIGINT)
+            break
+    rest_out, rest_err = proc.communicate(timeout=120)
+    err = "".join(seen) + rest_err
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    ff = read_filter(out)
+    assert ff.design["stopped"] == "interrupted" and GainSchedule.from_csv(gains).t_s.size == 8
+    assert f"continue with --start {out}" in rest_out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.toml", "g.csv"], "no temp files"

@@ -1,0 +1,157 @@
+"""Physical plausibility of a vehicle file: values no launch vehicle has are refused.
+
+The schema (:mod:`lvctl.vehicle.schema`) checks types, signs and table shapes; the
+checks here refuse values that read well but describe no vehicle that flies (engines
+heavier than the stack, a slosh mode at 1 MHz, a beam of stiffness 1e300) before an
+analysis turns them into non-finite matrices or a silently wrong result. Each bound
+is a module constant with its physical reason; each problem names the field and the
+value. :meth:`lvctl.vehicle.Vehicle._plausible` runs them with its own checks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lvctl.vehicle._reader import Problems, fmt_value
+
+__all__ = ["MIN_FINENESS", "MAX_SLOSH_FREQ_HZ", "MAX_ACTUATOR_FREQ_HZ", "EI_RANGE_NM2",
+           "EA_RANGE_N", "MAX_CN_ALPHA_PER_RAD", "plausible_checks"]
+
+#: Smallest length / diameter accepted: a stubbier body is no beam (the bending model
+#: assumes a slender body) and no launch vehicle is that stubby (flown ones: 5 to 25;
+#: Saturn V 9.5, H-1 16.5).
+MIN_FINENESS = 2.0
+#: Highest slosh frequency accepted, Hz. The first slosh mode of a tank of radius R
+#: under axial acceleration a is sqrt(1.84 a / R) / (2 pi): 0.1 to 2 Hz in flown tanks;
+#: 20 Hz needs a tank of a few centimetres at tens of g.
+MAX_SLOSH_FREQ_HZ = 20.0
+#: Highest actuator (servo) natural frequency accepted, Hz. Hydraulic TVC servos that
+#: move an engine reach 5 to 30 Hz (Saturn V 8 Hz, Sleeper); 200 Hz is beyond any,
+#: and above the Nyquist frequency of flight computers (10 Hz to a few kHz).
+MAX_ACTUATOR_FREQ_HZ = 200.0
+#: Bending stiffness accepted, N m^2. A thin-walled cylinder has EI = E pi R^3 t: a
+#: 10 cm rocket of 1 mm aluminium (E = 70 GPa) has 2.7e4, a 10 m stage of 3 cm steel
+#: (E = 200 GPa) 2.4e12 (Saturn V's file: 1.6e10 to 2e11); [1e3, 1e14] holds a 2 cm
+#: composite tube and a 20 m steel shell 10 cm thick (6e13). Outside it the beam
+#: modes are not finite numbers, or are not modes of a launch vehicle.
+EI_RANGE_NM2 = (1.0e3, 1.0e14)
+#: Axial stiffness accepted, N. EA = E 2 pi R t: 2e7 for the 10 cm aluminium rocket,
+#: 1.3e12 for the 20 m steel shell (Saturn V's file: 1.9e9 to 1.4e10).
+EA_RANGE_N = (1.0e5, 1.0e14)
+#: Largest normal-force slope accepted, per rad (referred to the reference area).
+#: Slender-body theory gives 2 for a nose; flares and fins bring a vehicle to 5 to 20
+#: (Saturn V 5); 100 is no vehicle (a value in per degree would be smaller, not larger).
+MAX_CN_ALPHA_PER_RAD = 100.0
+
+
+def _first(values, bad) -> int | None:
+    """Index of the first value for which ``bad`` holds (None: none)."""
+    return next((j for j, x in enumerate(values) if bad(x)), None)
+
+
+def plausible_checks(v, problems: Problems):
+    """The plausibility checks of vehicle ``v`` (callables, each run on its own).
+
+    Parameters
+    ----------
+    v : lvctl.Vehicle
+        The vehicle being read (possibly partial: a check that needs an unreadable
+        field fails and is skipped by :meth:`lvctl.vehicle.Vehicle._check`).
+    problems : Problems
+        Where each problem is recorded.
+    """
+    def fineness() -> None:
+        g = v.geometry
+        if g.length_m < MIN_FINENESS * g.diameter_m:
+            problems.add("geometry.diameter_m", f"length / diameter is "
+                         f"{g.length_m / g.diameter_m:.3g} (geometry.length_m = "
+                         f"{fmt_value(g.length_m)} m): below {MIN_FINENESS:g} a body is no "
+                         "slender beam and no launch vehicle", g.diameter_m)
+
+    def engines(i: int) -> None:
+        st = v.stages[i]
+        m = [float(x) for x in st.mass.mass_kg]
+        k = int(np.argmin(m))
+        if st.engine_mass_kg >= m[k]:
+            problems.add(f"stages[{i}].engine_mass_kg", f"the gimballed engines outweigh the "
+                         f"whole stack ({m[k]:.6g} kg at {fmt_value(st.mass.t_s[k])} s, "
+                         f"stages[{i}].mass.mass_kg[{k}], engines included)", st.engine_mass_kg)
+
+    def slosh(i: int) -> None:
+        s = v.slosh[i]
+        for k, (t, m) in enumerate(zip(s.t_s, s.mass_kg, strict=True)):
+            stack = v.at(t).mass_kg
+            if m >= stack:
+                problems.add(f"slosh[{i}].mass_kg[{k}]", f"above the stack mass at "
+                             f"{fmt_value(t)} s ({stack:.6g} kg): a slosh mass is part of "
+                             "the propellant", m)
+                break
+        k = _first(s.freq_hz, lambda f: f > MAX_SLOSH_FREQ_HZ)
+        if k is not None:
+            problems.add(f"slosh[{i}].freq_hz[{k}]", f"above {MAX_SLOSH_FREQ_HZ:g} Hz: the "
+                         "first slosh mode of a tank is sqrt(1.84 a / R) / (2 pi), 0.1 to "
+                         "2 Hz in flown tanks", s.freq_hz[k])
+
+    def actuator() -> None:
+        f = v.actuator.freq_hz
+        if f > MAX_ACTUATOR_FREQ_HZ:
+            problems.add("actuator.freq_hz", f"above {MAX_ACTUATOR_FREQ_HZ:g} Hz: servos "
+                         "that move an engine reach 5 to 30 Hz (a value in rad/s? the file "
+                         "is in Hz)", f)
+
+    def nominal() -> None:
+        n = v.nominal
+        if n is None:
+            return
+        i = max(range(len(v.stages)), key=lambda j: v.stages[j].t_burnout_s)
+        last = float(v.stages[i].t_burnout_s)
+        k = _first(n.t_s, lambda t: t > last + 1e-6)
+        if k is not None:
+            problems.add(f"nominal.t_s[{k}]", f"past the last burnout at {fmt_value(last)} s "
+                         f"(stages[{i}].t_burnout_s; the table runs to {fmt_value(n.t_s[-1])} "
+                         "s): there is no thrust, and no autopilot control, to analyse there",
+                         n.t_s[k])
+
+    def stiffness() -> None:
+        b = v.structure.beam if v.structure is not None else None
+        if b is None:
+            return
+        for name, (lo, hi), unit in (("EI_Nm2", EI_RANGE_NM2, "N m^2"),
+                                     ("EA_N", EA_RANGE_N, "N")):
+            values = getattr(b, name)
+            k = None if values is None else _first(values, lambda x, lo=lo, hi=hi:
+                                                   not lo <= x <= hi)
+            if k is not None:
+                problems.add(f"structure.beam.{name}[{k}]", f"outside [{lo:g}, {hi:g}] "
+                             f"{unit}, the stiffness of any launch-vehicle shell (from a "
+                             "10 cm aluminium rocket to a 20 m steel stage)", values[k])
+
+    def aero() -> None:
+        a = v.aero
+        lim = MAX_CN_ALPHA_PER_RAD
+        why = (f"beyond {lim:g} per rad: slender bodies have about 2, flared or finned "
+               "vehicles 5 to 20")
+        if a.distributed is None:
+            k = _first(a.cn_alpha_per_rad, lambda c: c > lim)
+            if k is not None:
+                problems.add(f"aero.cn_alpha_per_rad[{k}]", why, a.cn_alpha_per_rad[k])
+            return
+        for i, row in enumerate(a.distributed.cn_alpha_per_rad):
+            j = _first(row, lambda c: abs(c) > lim)
+            if j is not None:
+                problems.add(f"aero.distributed.cn_alpha_per_rad[{i}][{j}]", why, row[j])
+                return
+            if sum(row) > lim:
+                problems.add(f"aero.distributed.cn_alpha_per_rad[{i}]", f"sums to "
+                             f"{sum(row):.6g}: {why}")
+                return
+
+    yield fineness
+    for i in range(len(v.stages) if isinstance(v.stages, tuple) else 0):
+        yield lambda i=i: engines(i)
+    for i in range(len(v.slosh) if isinstance(v.slosh, tuple) else 0):
+        yield lambda i=i: slosh(i)
+    yield actuator
+    yield nominal
+    yield stiffness
+    yield aero
