@@ -16,6 +16,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     p.add_argument("--vehicle", default="saturn_v_class", help="bundled vehicle or file")
     p.add_argument("--fast", action="store_true", help="coarser grids (a quick check)")
+    p.add_argument("--trajectory", metavar="CSV",
+                   help="fly this pitch program (e.g. from lvctl optimise-pitch) instead of "
+                        "optimising one in the demo")
     p.add_argument("--feed", metavar="FEED.toml",
                    help="POGO feed-system file (default: the bundled one of a bundled "
                         "vehicle; without one POGO is skipped with a note)")
@@ -32,7 +35,8 @@ def run(args: argparse.Namespace) -> int:
 
     from lvctl.cli._demo import run_demo
 
-    results = run_demo(args.out, vehicle=args.vehicle, fast=args.fast, feed=args.feed)
+    results = run_demo(args.out, vehicle=args.vehicle, fast=args.fast, feed=args.feed,
+                       trajectory=args.trajectory)
     failed = [r for r in results if not r.ok]
     for r in failed:
         rows = "; ".join(f"{q}: {v}" for q, v in r.summary)

@@ -132,10 +132,13 @@ def test_demo_on_a_vehicle_file_designs_its_own_and_skips_pogo_without_a_feed(tm
 
     vfile = tmp_path / "my_launcher.toml"
     vfile.write_text(examples.path("h1_class").read_text())
-    out = tmp_path / "demo"
+    out, pitch = tmp_path / "demo", tmp_path / "pitch.csv"
     with contextlib.redirect_stdout(io.StringIO()) as o, \
             contextlib.redirect_stderr(io.StringIO()):
-        rc = cli(["demo", "--fast", "--vehicle", str(vfile), "--out", str(out)])
+        assert cli(["optimise-pitch", str(vfile), "--n-intervals", "60", "--out",
+                    str(pitch)]) == 0
+        rc = cli(["demo", "--fast", "--vehicle", str(vfile), "--trajectory", str(pitch),
+                  "--out", str(out)])
     assert rc in (0, 1), o.getvalue()  # 1: the demo-budget design may miss a requirement
     report = (out / "report.md").read_text()
     assert "saturn_v_filter" not in report and "no design shipped with it" in report
@@ -152,4 +155,7 @@ def test_demo_on_a_vehicle_file_designs_its_own_and_skips_pogo_without_a_feed(tm
     assert abs(gains["time_s"][-1] - v.controlled_end_s) < 1e-6
     assert abs(v.controlled_end_s - v.stages[2].t_burnout_s) < 1e-12
     assert "POGO not checked" in report and not (out / "pogo").exists()
+    # --trajectory: the demo flies the program given, not one of its own
+    assert (out / "trajectory" / "pitch.csv").read_text() == pitch.read_text()
+    assert f"given with `--trajectory {pitch}`" in report
     assert "POGO" in o.getvalue() and "not checked: no feed file" in o.getvalue()

@@ -47,6 +47,7 @@ class Context:
     products: dict = field(default_factory=dict)
     final: Path | None = None  #: where ``out`` lands when the demo finishes
     feed: str | None = None  #: POGO feed-system file (``--feed``)
+    trajectory: str | None = None  #: pitch-program CSV flown instead of optimising one
 
     def path(self, *parts: str) -> Path:
         """A path in the (temporary) output folder, its parent created."""

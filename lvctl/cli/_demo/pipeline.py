@@ -25,7 +25,8 @@ STEPS = (
 
 
 def run_demo(out: str | Path, *, vehicle: str = "saturn_v_class", fast: bool = False,
-             progress: bool = True, feed: str | None = None) -> list[StepResult]:
+             progress: bool = True, feed: str | None = None,
+             trajectory: str | None = None) -> list[StepResult]:
     """Run the whole pipeline into ``out``; return the step results.
 
     Parameters
@@ -41,12 +42,14 @@ def run_demo(out: str | Path, *, vehicle: str = "saturn_v_class", fast: bool = F
     feed : str, optional
         POGO feed-system file (default: the bundled one of a bundled vehicle; without
         either, the POGO step is skipped with a note).
+    trajectory : str, optional
+        Pitch-program CSV (``lvctl optimise-pitch``) flown instead of optimising one.
     """
     results: list[StepResult] = []
     t_all = time.perf_counter()
     with atomic_write_dir(out) as tmp:
         ctx = Context(vehicle_name=vehicle, out=Path(tmp), fast=fast, final=Path(out),
-                      feed=feed)
+                      feed=feed, trajectory=trajectory)
         for i, (name, fn) in enumerate(STEPS, start=1):
             t0 = time.perf_counter()
             if progress:

@@ -17,6 +17,8 @@ def trajectory(ctx: Context) -> StepResult:
     from lvctl.trajectory import AscentOptions, nominal_trajectory, optimise_ascent
 
     v = ctx.products["vehicle"]
+    if ctx.trajectory:
+        return _given(ctx, v)
     wind = example_ensemble().mean()  # the design (monthly-mean) wind: synthetic example
     opts = AscentOptions(n_intervals=60 if ctx.fast else 100)
     sol = optimise_ascent(v, wind=wind, options=opts)
@@ -51,3 +53,24 @@ def trajectory(ctx: Context) -> StepResult:
                  ("burnout", f"{f['altitude_m'] / 1e3:.1f} km, {f['speed_m_s']:.0f} m/s"),
                  ("max q", f"{q[k]:,.0f} Pa at {nom['t_s'][k]:.1f} s")),
     )
+
+
+def _given(ctx: Context, v) -> StepResult:
+    """The pitch program given with ``--trajectory`` (checked against the vehicle)."""
+    import shutil
+
+    from lvctl.models import read_trajectory, with_trajectory
+
+    traj = read_trajectory(ctx.trajectory)
+    nominal = with_trajectory(v, traj).nominal  # raises when beyond the powered flight
+    ctx.products["trajectory"] = traj
+    csv = ctx.path("trajectory", "pitch.csv")
+    shutil.copyfile(ctx.trajectory, csv)
+    q = np.asarray(nominal.q_Pa)
+    k = int(np.argmax(q))
+    t = np.asarray(nominal.t_s)
+    lines = (f"The pitch program given with `--trajectory {ctx.trajectory}` "
+             f"({t[0]:g}-{t[-1]:g} s); max q {q[k]:,.0f} Pa at {t[k]:.1f} s.",)
+    return StepResult(name="Pitch program", lines=lines, files=(ctx.rel(csv),),
+                      summary=(("pitch program", f"given: {ctx.trajectory}"),
+                               ("max q", f"{q[k]:,.0f} Pa at {t[k]:.1f} s")))
