@@ -14,8 +14,11 @@ papers state:
 * Mori (1999): the bilinear digital filter is accurate below about ``1/(8T)`` (5 Hz at
   25 ms) -- we print the band where our designed filter stays within 1 dB / 5 deg;
 * Sleeper (1966): a 0.239 Hz lag filter in the forward loop was needed to stabilise
-  his vehicle (one bending mode) -- we sign off saturn_v_class with that lag alone,
-  with no filter, and with the designed filter.
+  his vehicle (one bending mode) -- we fly his own gains on saturn_v_class with and
+  without that lag (1 and 3 bending modes, slosh on and off): his finding is
+  reproduced (stable with the lag at every slice, unstable without); then lvctl's own
+  schedule with that lag, with no filter, and with the designed filter (a different
+  autopilot, said as such).
 
 Run: ``.venv/bin/python studies/saturn_v_stability.py [--single-gyro | --baffled]``
 (50 slices).
@@ -86,6 +89,7 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
         v = with_slosh_damping(v, slosh_damping)
     t = np.linspace(1.0, 150.45, int(n_slices))
     ff = read_filter(filter_path or FILTER)
+    v_sleeper = v  # Sleeper's sensors: one rate gyro, no blend
     v = ff.flown_on(v)  # the design's rate-gyro blend, if it has one
     tg = ff.schedule
     law = tg.law if tg is not None else "drift-minimum"
@@ -129,15 +133,37 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
     print(f"Mori (1999): bilinear filter accurate below ~1/(8T) = {1 / (8 * T):.1f} Hz at "
           f"T = {T * 1e3:g} ms; ours (1 dB / 5 deg): {band:.2f} Hz "
           f"(deviation {band - 1 / (8 * T):+.2f} Hz)")
-    comp = {}
+    # Sleeper's finding is about his own autopilot: his gains (a0 = 0.501 - 0.002014 t,
+    # a1 = 1.039 - 0.00449 t s, attitude and rate only) with and without his lag filter.
+    # lvctl's schedule beside it is a different autopilot (its accelerometer channel is
+    # unfiltered unless the filter file has channel filters), said as such.
+    from lvctl.loads.vertical import sleeper_autopilot
+
+    sleeper_gains, _ = sleeper_autopilot(t)
+    comp, sleeper = {}, {}
+    for n_modes in (1, 3):
+        for slosh in (True, False):
+            for label, filt in (("none", None), ("sleeper_lag", sleeper_lag_filter())):
+                rr = vehicle_signoff(v_sleeper, sleeper_gains, t, filter=filt, sample_time_s=T,
+                                     n_modes=n_modes, slosh=slosh, guidance=None).nominal
+                sleeper[(n_modes, slosh, label)] = (sum(s.meets for s in rr.slices),
+                                                    sum(s.stable for s in rr.slices))
+    print("Sleeper (1966): his 0.239 Hz forward lag filter was needed to stabilise his vehicle "
+          "(his gains, one bending mode). His gains on saturn_v_class with his rate gyro:")
+    for (n_modes, slosh, label), (m, st) in sleeper.items():
+        print(f"  {n_modes} bending mode(s), slosh {'on ' if slosh else 'off'}, filter "
+              f"{label:11s}: {st:2d}/{t.size} slices closed-loop stable (his finding: "
+              f"{'all' if label == 'sleeper_lag' else 'not'} stable), {m:2d}/{t.size} meet "
+              "today's requirements (6 dB / 30 deg, bending peaks)")
     for label, filt, chan in (("none", None, None), ("sleeper_lag", sleeper_lag_filter(), None),
                               ("sleeper_lag+acc", sleeper_lag_filter(), H),
                               ("designed", F, H)):
         rr = r if label == "designed" else vehicle_signoff(
             v, sched, t, filter=filt, channel_filters=chan, sample_time_s=T, guidance=None).nominal
         comp[label] = (sum(s.meets for s in rr.slices), sum(s.stable for s in rr.slices))
-    print("Sleeper (1966): his 0.239 Hz forward lag filter was needed to stabilise his vehicle "
-          "(one bending mode). Ours, saturn_v_class with 3 bending modes + 2 slosh masses:")
+    print(f"lvctl's own {law} schedule (a different autopilot: it feeds back the "
+          "accelerometer, unfiltered unless the filter file filters that channel), 3 bending "
+          "modes + 2 slosh masses:")
     for label, (m, st) in comp.items():
         print(f"  filter {label:16s}: {st:2d}/{t.size} slices closed-loop stable, {m:2d}/{t.size} "
               "meet every requirement")
@@ -161,6 +187,7 @@ def main(*, show: bool = False, n_slices: int = 16, filter_path: str | Path | No
     print("ALL REQUIREMENTS MET" if so.meets else
           "REQUIREMENTS NOT MET at every slice (see docs/signoff.md for the diagnosis)")
     return {"signoff": so, "meets": so.meets, "n_meet": n_meet, "comparison": comp,
+            "sleeper": sleeper,
             "accuracy_band_hz": band, "blend_error": blend_err}
 
 

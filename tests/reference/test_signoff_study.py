@@ -283,6 +283,19 @@ def test_shipped_design_margins_against_an_independent_analysis(blended):
     assert "ALL REQUIREMENTS MET" in out
 
 
+def test_sleepers_lag_filter_stabilises_his_autopilot_as_he_found(blended):
+    """Sleeper (1966), text near Fig. 10: his 0.239 Hz lag filter was needed to stabilise
+    his vehicle with his gains. Flown on saturn_v_class with his gains: stable at every
+    slice with the lag, at none without, whether 1 or 3 bending modes, slosh on or off."""
+    _, res, out, _, _ = blended
+    n = len(res["signoff"].nominal.slices)
+    for n_modes in (1, 3):
+        for slosh in (True, False):
+            assert res["sleeper"][(n_modes, slosh, "sleeper_lag")][1] == n, (n_modes, slosh)
+            assert res["sleeper"][(n_modes, slosh, "none")][1] == 0, (n_modes, slosh)
+    assert "His gains on saturn_v_class" in out and "a different autopilot" in out
+
+
 def test_guidance_loop_against_an_independent_lifting(blended):
     _, res, _, ff, v = blended
     so = res["signoff"]
