@@ -12,7 +12,7 @@ __all__ = ["VEHICLES", "vehicle_path", "bundled_folder"]
 
 _PKG = Path(__file__).resolve().parents[1]
 #: names of the bundled vehicles (``lvctl/examples/<name>.toml``)
-VEHICLES = ("saturn_v_class", "uniform_beam", "h1_class")
+VEHICLES = ("saturn_v_class", "uniform_beam", "h1_class", "atlas_v_401_class")
 _FOLDERS = {"vehicle": "examples", "design": "examples", "feed": "pogo/data",
             "wind": "env/data"}
 

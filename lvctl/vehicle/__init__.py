@@ -2,6 +2,19 @@
 
 from lvctl.vehicle.io import dump_vehicle, load_vehicle, vehicle_from_mapping, vehicle_to_toml
 from lvctl.vehicle.modal_csv import read_modal_csv, write_modal_csv
+from lvctl.vehicle.build import (
+    AeroTable,
+    BuildOptions,
+    BuiltVehicle,
+    Engines,
+    MassItem,
+    Outline,
+    ShellSegment,
+    StageSpec,
+    Tank,
+    VehicleSpec,
+    build_vehicle,
+)
 from lvctl.vehicle.mission import Mission, NominalTrajectory, Target
 from lvctl.vehicle.nominal_file import (
     check_nominal_target,
@@ -26,6 +39,17 @@ from lvctl.vehicle.slosh import with_slosh_damping
 from lvctl.vehicle.vehicle import SloshState, Vehicle, VehicleState
 
 __all__ = [
+    "build_vehicle",
+    "BuildOptions",
+    "BuiltVehicle",
+    "VehicleSpec",
+    "StageSpec",
+    "Engines",
+    "Tank",
+    "MassItem",
+    "ShellSegment",
+    "Outline",
+    "AeroTable",
     "load_vehicle",
     "dump_vehicle",
     "vehicle_from_mapping",
