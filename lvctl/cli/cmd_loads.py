@@ -10,8 +10,11 @@ The window starts by default when the dynamic pressure first reaches 10 % of its
 (the linear model needs some speed) and ends with the trajectory; the vehicle starts at
 rest, so the winds fade in over ``--ramp-s`` seconds, which are left out of the peaks.
 ``--winds N`` draws N seeded SYNTHETIC profiles (von Karman, ``--sigma-m-s``,
-``--length-m``) about the mean of lvctl's bundled example ensemble; ``--winds DIR`` reads
-every CSV profile in a folder (lvctl.env.wind.read_ensemble_dir). The autopilot is the
+``--length-m``) about the design mean wind; ``--winds DIR`` reads every CSV profile in a
+folder (lvctl.env.wind.read_ensemble_dir). The design mean wind is the one the pitch
+program was biased for (``--mean-wind CSV``, else the ``design_wind_m_s`` column that
+``optimise-pitch --wind`` writes into ``--trajectory``, else calm air): the zero-lift turn
+anticipates it, so each profile is flown less that mean (Ryan and Scoggins 1966). The autopilot is the
 schedule CSV of ``--schedule`` (``GainSchedule.from_csv``) with the filters of
 ``--filter`` (none without it), or, with ``--sleeper-autopilot``, Sleeper's (1966)
 attitude-attitude-rate law ``a0 = 0.501 - 0.002014 t``, ``a1 = 1.039 - 0.00449 t`` s with
@@ -50,6 +53,8 @@ MAX_MODES = next(f for f in dataclasses.fields(Beam) if f.name == "n_modes").met
 
 __all__ = ["register", "run"]
 
+_RAMP_S = 5.0  # default --ramp-s; only a value given is checked against the window
+
 _UNITS = (("M_", "_Nm"), ("q_alpha", "_Pa_rad"), ("a_acc", "_m_s2"), ("q_gyro", "_rad_s"),
           ("z_dot", "_m_s"), ("z", "_m"))
 
@@ -66,7 +71,13 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("loads", help="wind loads of the closed-loop flexible vehicle")
     p.add_argument("vehicle", help="bundled vehicle name or vehicle TOML file")
     p.add_argument("--winds", required=True,
-                   help="folder of wind profile CSVs, or a number N of generated profiles")
+                   help="folder of wind profile CSVs, or a number N of generated profiles "
+                        "(about the design mean wind, see --mean-wind)")
+    p.add_argument("--mean-wind", type=Path, metavar="CSV",
+                   help="the design mean wind the pitch program was biased for (altitude_m, "
+                        "wind_m_s); the loads are of each profile less this mean, and "
+                        "generated profiles are drawn about it (default: the "
+                        "design_wind_m_s column of --trajectory, else calm air)")
     p.add_argument("--out", type=Path, required=True, help="output folder")
     p.add_argument("--schedule", type=Path, help="gain schedule CSV (GainSchedule.to_csv)")
     p.add_argument("--trajectory", type=Path,
@@ -90,8 +101,9 @@ def register(subparsers) -> None:
                    help="start time, s (default: when q first reaches 10 %% of max q)")
     p.add_argument("--t-end", type=real(), help="end time, s (default trajectory end)")
     p.add_argument("--dt", type=real(lo=0.0, lo_open=True), default=0.01, help="simulation step, s")
-    p.add_argument("--ramp-s", type=real(lo=0.0), default=5.0,
-                   help="fade the winds in over this time, left out of the peaks (s)")
+    p.add_argument("--ramp-s", type=real(lo=0.0),
+                   help=f"fade the winds in over this time, left out of the peaks (s; default "
+                        f"{_RAMP_S:g}; a value given must be shorter than the window)")
     p.add_argument("--n-modes", type=count(0, MAX_MODES),
                    help=f"bending modes kept (0 to {MAX_MODES}, the vehicle file's limit)")
     p.add_argument("--scheduler", help="Dask scheduler address (default in-process)")
@@ -100,9 +112,27 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _winds(args):
+def _design_mean(args):
+    """The design mean wind ``(altitude_m, wind_m_s, label)`` or ``None`` (calm air)."""
+    from lvctl.env.wind.measured import read_profile
+    from lvctl.models import read_design_wind
+
+    if args.mean_wind is not None:
+        prof = read_profile(args.mean_wind)
+        return prof.altitude_m, prof.wind_m_s, f"--mean-wind {args.mean_wind}"
+    if args.trajectory is not None:
+        got = read_design_wind(args.trajectory)
+        if got is not None:
+            return got[0], got[1], f"the design_wind_m_s of {args.trajectory}"
+    return None
+
+
+def _winds(args, mean):
+    import numpy as np
+
     from lvctl.env.wind import (
         VonKarmanSpectrum,
+        WindProfile,
         example_ensemble,
         generate_ensemble,
         read_ensemble_dir,
@@ -113,12 +143,15 @@ def _winds(args):
         n = int(spec)
         if not 1 <= n <= 100_000:
             raise InputError(f"--winds {spec}: need 1 to 100000 generated profiles")
-        base = example_ensemble()
+        base = example_ensemble()  # its altitude grid only (0 to 30 km)
+        mean_profile = None if mean is None else WindProfile(
+            altitude_m=np.asarray(mean[0]), wind_m_s=np.asarray(mean[1]), label="design mean")
         return generate_ensemble(
             n, spectrum=VonKarmanSpectrum(sigma_m_s=args.sigma_m_s, length_m=args.length_m),
-            altitude_m=base.altitude_m, mean=base.mean(), seed=args.seed,
+            altitude_m=base.altitude_m, mean=mean_profile, seed=args.seed,
             label=f"SYNTHETIC von Karman ensemble sigma {args.sigma_m_s} m/s, "
-                  f"L {args.length_m} m, seed {args.seed}")
+                  f"L {args.length_m} m, seed {args.seed}, about "
+                  f"{'calm air' if mean is None else mean[2]}")
     path = Path(spec)
     if not path.is_dir():
         raise InputError(f"--winds {spec!r}: neither a number of profiles nor a folder")
@@ -137,6 +170,7 @@ def run(args: argparse.Namespace) -> int:
         sleeper_autopilot,
         station_envelope,
     )
+    from lvctl.loads.distributed import SchedulerError
     from lvctl.plot.loads import plot_envelope, plot_exceedance
 
     from lvctl.vehicle import load_vehicle
@@ -178,7 +212,8 @@ def run(args: argparse.Namespace) -> int:
         ffile = read_filter(args.filter)
         filters = ffile.filter_set()
         vehicle = ffile.flown_on(vehicle)  # the design's rate-gyro blend, if any
-    ens = _winds(args)
+    mean = _design_mean(args)
+    ens = _winds(args, mean)
     t_nom = np.asarray(traj.t_s, dtype=float)
     start = None
     if traj.q_Pa is not None:
@@ -193,7 +228,9 @@ def run(args: argparse.Namespace) -> int:
     if n < 1 or n > 10_000_000:
         raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "
                          f"{n} steps (need 1 to 10000000)")
-    if args.ramp_s >= n * args.dt:
+    if args.ramp_s is None:
+        args.ramp_s = _RAMP_S
+    elif args.ramp_s >= n * args.dt:
         raise InputError(f"--ramp-s {args.ramp_s:g} s is not shorter than the loads window "
                          f"--t-start {t0:g} to --t-end {t1:g} s ({n * args.dt:g} s): the "
                          "peaks leave the ramp out, so nothing would be measured")
@@ -214,16 +251,21 @@ def run(args: argparse.Namespace) -> int:
               "with lvctl stability, or give a --filter / --schedule that stabilises it.",
               file=sys.stderr)
         return 1
-    aw = model.alpha_w(ens, ramp_s=args.ramp_s)
+    aw = model.alpha_w(ens, ramp_s=args.ramp_s,
+                       bias=None if mean is None else (mean[0], mean[1]))
     labels = ens.labels or tuple(f"profile_{i}" for i in range(aw.shape[0]))
-    res = simulate_ensemble(model, aw, scheduler=args.scheduler, chunk_size=args.chunk_size,
-                            progress=args.progress, labels=labels, settle_s=args.ramp_s)
+    try:
+        res = simulate_ensemble(model, aw, scheduler=args.scheduler, chunk_size=args.chunk_size,
+                                progress=args.progress, labels=labels, settle_s=args.ramp_s)
+    except SchedulerError as exc:
+        raise InputError(f"--scheduler {exc.address}: {exc.reason}") from None
     pct = percentile_loads(res, (99.0, 99.8))
     env = station_envelope(res)
     with atomic_write_dir(args.out) as tmp:
         cols = {"profile": np.arange(res.n_profiles)}
         cols.update({f"peak_{_col(nm)}": res.peak[:, i] for i, nm in enumerate(res.output_names)})
         write_table(tmp / "peaks.csv", cols, comment=f"{vehicle.name}: winds {ens.label}; "
+                    f"design mean {'none' if mean is None else mean[2] + ' subtracted'}; "
                     "profiles in the order of the ensemble: " + ";".join(labels[:50]))
         write_table(tmp / "percentiles.csv",
                     {"percentile": np.array(pct.percentiles),
@@ -238,6 +280,9 @@ def run(args: argparse.Namespace) -> int:
     for s in env.names:
         print(f"M_{s}: 99 % {pct.of(f'M_{s}', 99.0):.4g} N m, "
               f"99.8 % {pct.of(f'M_{s}', 99.8):.4g} N m")
+    print("design mean wind: " + ("none (a calm-air pitch program: the profiles are flown "
+                                  "whole; give --mean-wind for a biased one)" if mean is None
+                                  else f"{mean[2]}, subtracted (the program anticipates it)"))
     print(f"alpha: 99.8 % {np.degrees(pct.of('alpha', 99.8)):.3f} deg; "
           f"{res.n_profiles} profiles, window {model.t_s[0]:.2f}-{model.t_s[-1]:.2f} s "
           f"-> {args.out}")

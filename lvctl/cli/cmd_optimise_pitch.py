@@ -123,13 +123,13 @@ def run(args: argparse.Namespace) -> int:
                     f"{'wind ' + args.wind if args.wind else 'calm air'}, IPOPT "
                     f"{sol.stats['return_status']}")
     with atomic_outputs() as outs:  # every output, or none
-        sol.to_csv(outs.path(args.out))
+        sol.to_csv(outs.path(args.out), wind=wind)  # the design mean, for the loads
         if nominal_text is not None:
             with open(outs.path(args.nominal_into, replaces_input=True), "w",
                       encoding="utf-8") as fh:
                 fh.write(nominal_text)
         if args.nodes_out:
-            sol.to_csv(outs.path(args.nodes_out), series="nodes")
+            sol.to_csv(outs.path(args.nodes_out), series="nodes", wind=wind)
         if args.program_out:
             sol.program.to_csv(outs.path(args.program_out))
         if args.plot:

@@ -109,7 +109,8 @@ class LoadModel:
         return dataclasses.replace(self, C=self.C[:, idx], D=self.D[:, idx],
                                    output_names=tuple(self.output_names[i] for i in idx))
 
-    def alpha_w(self, winds, *, outside: str = "hold", ramp_s: float = 0.0) -> np.ndarray:
+    def alpha_w(self, winds, *, outside: str = "hold", ramp_s: float = 0.0,
+                bias=None) -> np.ndarray:
         """Wind angle of attack on the grid for profiles: ``(n_profiles, n_t)``.
 
         Parameters
@@ -123,6 +124,11 @@ class LoadModel:
             Fade the wind in over the first ``ramp_s`` seconds (``(1 - cos)/2``): the
             simulation starts at rest, and a wind already blowing at the window's start
             would otherwise enter as a step.
+        bias : WindProfile or (altitude_m, wind_m_s), optional
+            The design mean wind the pitch program was biased for: the zero-lift turn
+            anticipates it, so the vehicle responds to the profile less this mean (Ryan
+            and Scoggins 1966: the loads of a profile flown with the program's bias).
+            Subtracted at the trajectory's altitudes before the fade.
 
         Returns
         -------
@@ -167,6 +173,11 @@ class LoadModel:
         if outside == "zero":
             for i, (lo, hi) in enumerate(band):
                 w[i, (h < lo) | (h > hi)] = 0.0
+        if bias is not None:
+            b_alt, b_w = ((bias.altitude_m, bias.wind_m_s) if isinstance(bias, WindProfile)
+                          else bias)
+            w = w - np.interp(h, np.asarray(b_alt, dtype=float),
+                              np.asarray(b_w, dtype=float))[None, :]
         return w * (fade * self.sin_gamma / self.speed_m_s)[None, :]
 
 

@@ -17,9 +17,10 @@ import numpy as np
 from lvctl.errors import InputError
 from lvctl.io import read_table
 from lvctl.vehicle import NominalTrajectory
+from lvctl.vehicle.mission import ALTITUDE_RANGE_M
 
 __all__ = ["FlightConditions", "flight_conditions", "TrajectoryTable", "read_trajectory",
-           "with_trajectory"]
+           "with_trajectory", "read_design_wind"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,7 +143,7 @@ def read_trajectory(path) -> TrajectoryTable:
             v = np.asarray(tab[name], dtype=float)
             tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
     tab.require_range("speed_m_s", -math.inf, 2.0e4)
-    tab.require_range("altitude_m", -500.0, 1.0e6)
+    tab.require_range("altitude_m", *ALTITUDE_RANGE_M)
     if "mach" in tab:
         tab.require_range("mach", -math.inf, 100.0)
     speed = np.maximum(tab["speed_m_s"], 0.0)
@@ -161,6 +162,40 @@ def read_trajectory(path) -> TrajectoryTable:
         gamma_rad=opt("gamma_deg", np.pi / 180), mach=opt("mach"), q_Pa=opt("q_Pa"),
         path=str(path),
     )
+
+
+def read_design_wind(path):
+    """The design mean wind a pitch-program CSV was optimised for, or ``None``.
+
+    ``lvctl optimise-pitch --wind W.csv`` writes the column ``design_wind_m_s`` (the mean
+    wind at each row's altitude); a program optimised in calm air has none.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Trajectory CSV written by ``lvctl optimise-pitch``.
+
+    Returns
+    -------
+    (altitude_m, wind_m_s) or None
+        On the climbing rows (altitude strictly increasing), ready for interpolation.
+
+    Raises
+    ------
+    InputError
+        Fewer than two climbing rows, or wind speeds beyond any wind.
+    """
+    tab = read_table(path, required=("altitude_m",))
+    if "design_wind_m_s" not in tab:
+        return None
+    h = np.asarray(tab["altitude_m"], dtype=float)
+    tab.require_range("design_wind_m_s", -200.0, 200.0)
+    w = np.asarray(tab["design_wind_m_s"], dtype=float)
+    keep = np.append(True, np.diff(np.maximum.accumulate(h)) > 1e-6)
+    if keep.sum() < 2:
+        raise InputError(f"{path}: column 'design_wind_m_s' needs two rows at increasing "
+                         "altitudes")
+    return h[keep], w[keep]
 
 
 def with_trajectory(vehicle, traj):

@@ -84,7 +84,7 @@ class AscentSolution:
         """Boolean mask of the nodes in guidance mode ``mode``."""
         return np.array([p == mode for p in self.phase])
 
-    def to_csv(self, path, *, series: str = "grid") -> None:
+    def to_csv(self, path, *, series: str = "grid", wind=None) -> None:
         """Write the solution with a units header.
 
         Parameters
@@ -95,12 +95,21 @@ class AscentSolution:
             :func:`lvctl.trajectory.read_pitch_program` reads the program back exactly
             (each row's ``pitch_rate_cmd_deg_s`` holds until the next row);
             ``"nodes"``: the shooting nodes.
+        wind : (altitude_m, wind_m_s), optional
+            The design mean wind the program was optimised for: written as the column
+            ``design_wind_m_s`` (the wind at each row's altitude), so that the loads of
+            this program are computed about the wind it anticipates
+            (:func:`lvctl.models.read_design_wind`).
         """
         src = self.grid if series == "grid" else self.nodes
         cols = {}
         for name, key, factor in _CSV:
             v = np.asarray(src[key], dtype=float)
             cols[name] = np.degrees(v) if factor is None else v
+        if wind is not None:
+            alt, w = (np.asarray(a, dtype=float) for a in wind)
+            cols["design_wind_m_s"] = np.interp(np.asarray(src["altitude_m"], dtype=float),
+                                                alt, w)
         meta = {"kind": "ascent solution", "vehicle": self.vehicle_name,
                 "series": series, "t_kick_s": repr(float(self.times["t_kick_s"])),
                 "t_kick_end_s": repr(float(self.times["t_kick_end_s"])),

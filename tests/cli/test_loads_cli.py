@@ -195,3 +195,35 @@ def test_loads_fly_the_given_trajectory(tmp_path):
     assert main(argv + ["--out", str(tmp_path / "n")]) == 0
     nom = read_table(tmp_path / "n" / "peaks.csv")["peak_M_sta120_Nm"]
     assert not np.allclose(nom, got["peak_M_sta120_Nm"], rtol=1e-3), "the nominal differs"
+
+
+def test_loads_are_about_the_design_mean_wind(tmp_path, capsys):
+    """A program biased for a mean wind responds to the profile less that mean (Ryan and
+    Scoggins): the profile equal to the mean gives zero load, another gives the load of
+    the difference; without --mean-wind the profiles are flown whole."""
+    from lvctl.env.wind import WindProfile, example_ensemble, write_profile
+
+    winds = tmp_path / "winds"
+    winds.mkdir()
+    ens = example_ensemble()
+    p0, p1 = ens.profile(0), ens.profile(1)
+    write_profile(winds / "w0.csv", p0)
+    write_profile(winds / "w1.csv", p1)
+    diff = tmp_path / "diff"
+    diff.mkdir()  # profile 1 less profile 0, flown whole
+    write_profile(diff / "d.csv", WindProfile(altitude_m=p1.altitude_m,
+                                              wind_m_s=p1.wind_m_s - p0.wind_m_s))
+    mean = winds / "w0.csv"
+    base = ["loads", "saturn_v_class", "--sleeper-autopilot", "--t-start", "60", "--t-end",
+            "64", "--dt", "0.02"]
+    assert main(base + ["--winds", str(winds), "--mean-wind", str(mean),
+                        "--out", str(tmp_path / "b")]) == 0
+    assert "--mean-wind" in capsys.readouterr().out
+    assert main(base + ["--winds", str(diff), "--out", str(tmp_path / "d")]) == 0
+    assert "none (a calm-air pitch program" in capsys.readouterr().out
+    assert main(base + ["--winds", str(winds), "--out", str(tmp_path / "w")]) == 0
+    b, d, w = (read_table(tmp_path / x / "peaks.csv") for x in ("b", "d", "w"))
+    col = "peak_M_sta120_Nm"
+    assert b[col][0] == 0.0, "the mean itself: no response (exactly: alpha_w = 0)"
+    assert abs(b[col][1] - d[col][0]) <= 1e-9 * d[col][0], "linear: the loads of the difference"
+    assert abs(w[col][1] - b[col][1]) > 1e-3 * w[col][1], "the bias changes the loads"

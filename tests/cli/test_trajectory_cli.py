@@ -31,6 +31,14 @@ def test_cli_writes_program_plot_and_nodes(tmp_path, capsys):
     assert abs(tab["altitude_m"][-1] - 72800.0) < 1e-3, "the last row is the cutoff state"
     assert png.stat().st_size > 1000 and nodes.exists()
     assert "cutoff" in capsys.readouterr().out
+    # the design mean wind rides with the program (the loads are about it)
+    from lvctl.models import read_design_wind
+
+    w_tab = read_table(wind)
+    np.testing.assert_allclose(tab["design_wind_m_s"], np.interp(
+        tab["altitude_m"], w_tab["altitude_m"], w_tab["wind_m_s"]), rtol=0, atol=1e-9)
+    h, w = read_design_wind(out)
+    assert np.all(np.diff(h) > 0) and h.size > 10
     # --nominal-into: every line outside [nominal] unchanged (comments = provenance)
     edited = vfile.read_text()
     assert _NOMINAL_BLOCK.sub("", edited) == _NOMINAL_BLOCK.sub("", original)

@@ -5,11 +5,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["StepResult", "Context", "DESIGN_FILTER"]
+__all__ = ["StepResult", "Context", "DESIGN_FILTER", "SHIPPED_DESIGNS"]
 
-#: The shipped design the demo flies: schedule targets, bending filter and the
-#: blended second rate gyro (``lvctl/examples/``).
+#: The shipped design the demo flies on ``saturn_v_class``: schedule targets, bending
+#: filter and the blended second rate gyro (``lvctl/examples/``).
 DESIGN_FILTER = "saturn_v_filter_blended.toml"
+
+#: Bundled vehicle -> the design shipped for it (``lvctl/examples/``), made by ``lvctl
+#: codesign`` for that vehicle; a vehicle not listed (or a modified copy) is co-designed.
+SHIPPED_DESIGNS = {"saturn_v_class": DESIGN_FILTER,
+                   "atlas_v_401_class": "atlas_v_401_class_filter.toml"}
 
 
 @dataclass(frozen=True)

@@ -1,17 +1,17 @@
 """Demo step: the vehicle's own design (schedule targets and bending filter).
 
-The bundled ``saturn_v_class`` flies the design shipped with it
-(``lvctl/examples/saturn_v_filter_blended.toml``, made by ``lvctl codesign`` for that
-vehicle). Any other vehicle, or a modified copy, gets a design of its own: ``lvctl
-codesign`` along the demo's pitch program within the stated budget below, never
-another vehicle's filter or gains.
+A bundled vehicle with a design shipped for it (:data:`SHIPPED_DESIGNS`, e.g.
+``saturn_v_class`` and ``lvctl/examples/saturn_v_filter_blended.toml``, made by ``lvctl
+codesign`` for that vehicle) flies that design. Any other vehicle, or a modified copy,
+gets a design of its own: ``lvctl codesign`` along the demo's pitch program within the
+stated budget below, never another vehicle's filter or gains.
 """
 
 from __future__ import annotations
 
 import time
 
-from lvctl.cli._demo.common import DESIGN_FILTER, Context, StepResult
+from lvctl.cli._demo.common import SHIPPED_DESIGNS, Context, StepResult
 
 __all__ = ["design", "BUDGET", "BUDGET_FAST"]
 
@@ -27,18 +27,23 @@ BUDGET_FAST = {"slices": 8, "schedule_slices": 40, "dispersions": False,
 
 
 def _shipped_for(v):
-    """The shipped design when ``v`` is the vehicle it was made for, else ``None``."""
+    """``(file name, design)`` shipped for ``v`` when it is that bundled vehicle, else None."""
     from lvctl import examples
     from lvctl.design.filter_file import read_filter
     from lvctl.errors import VehicleError
     from lvctl.vehicle import check_same_vehicle
 
-    ff = read_filter(examples.path("saturn_v_class").with_name(DESIGN_FILTER))
-    try:
-        check_same_vehicle(v, examples.load("saturn_v_class"), source=v.name)
-    except VehicleError:
+    name = SHIPPED_DESIGNS.get(v.name)
+    if name is None or v.name not in examples.names():
         return None
-    return ff
+    path = examples.path(v.name).with_name(name)
+    if not path.is_file():
+        return None
+    try:
+        check_same_vehicle(v, examples.load(v.name), source=v.name)
+    except VehicleError:
+        return None  # a modified copy: its own design
+    return name, read_filter(path)
 
 
 def design(ctx: Context) -> StepResult:
@@ -50,13 +55,14 @@ def design(ctx: Context) -> StepResult:
     v = ctx.products["vehicle"]
     shipped = _shipped_for(v)
     if shipped is not None:
-        ctx.products["design_filter"] = shipped
-        ctx.products["shipped_design"] = True
+        name, ff = shipped
+        ctx.products["design_filter"] = ff
+        ctx.products["shipped_design"] = v.name == "saturn_v_class"  # its baffled variant too
         return StepResult(
             name="Design", lines=(f"`{v.name}` flies the design shipped with it "
-                                  f"(`lvctl/examples/{DESIGN_FILTER}`, made by `lvctl "
-                                  "codesign` for this vehicle).",),
-            summary=(("design", f"shipped with {v.name} ({DESIGN_FILTER})"),))
+                                  f"(`lvctl/examples/{name}`, made by `lvctl codesign` for "
+                                  "this vehicle).",),
+            summary=(("design", f"shipped with {v.name} ({name})"),))
     budget = BUDGET_FAST if ctx.fast else BUDGET
     job = CodesignJob(**{k: b for k, b in budget.items() if k != "search"},
                       search=CodesignOptions(**budget["search"]))

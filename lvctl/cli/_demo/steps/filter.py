@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from lvctl.cli._demo.common import DESIGN_FILTER, Context, StepResult
+from lvctl.cli._demo.common import SHIPPED_DESIGNS, Context, StepResult
 
 __all__ = ["bending_filter"]
 
@@ -26,9 +26,9 @@ def bending_filter(ctx: Context) -> StepResult:
     save_figure(filter_bode_figure(fwd, sample_time_s=dt), png)
     ctx.products["filter_file"] = ff
     design = ff.design or {}
-    where = (f"shipped as `lvctl/examples/{DESIGN_FILTER}` (the search takes minutes, "
-             "longer than this demo)" if ff.path.endswith(DESIGN_FILTER)
-             else "co-designed in the step above")
+    shipped = [n for n in SHIPPED_DESIGNS.values() if ff.path.endswith(n)]
+    where = (f"shipped as `lvctl/examples/{shipped[0]}` (the search takes minutes, longer "
+             "than this demo)" if shipped else "co-designed in the step above")
     lines = [
         f"Forward filter of {len(ff.forward)} sections "
         f"({', '.join(sec.kind for sec in ff.forward)}) and channel filters "

@@ -38,8 +38,9 @@ def loads(ctx: Context) -> StepResult:
     syn = WindEnsemble(h, np.stack([p(h, extrapolate=True) for p in synth]),
                        label="synthetic design profiles")
     ramp = 5.0
-    res_s = simulate_batch(model, model.alpha_w(syn, ramp_s=ramp), settle_s=ramp)
-    res_e = simulate_batch(model, model.alpha_w(ens, ramp_s=ramp), settle_s=ramp)
+    bias = ctx.products.get("design_wind")  # the mean the pitch program anticipates
+    res_s = simulate_batch(model, model.alpha_w(syn, ramp_s=ramp, bias=bias), settle_s=ramp)
+    res_e = simulate_batch(model, model.alpha_w(ens, ramp_s=ramp, bias=bias), settle_s=ramp)
     pct = percentile_loads(res_e, (99.0, 99.8))
     env = station_envelope(res_e)
     stations = [f"M_{s}" for s in env.names]
@@ -66,7 +67,9 @@ def loads(ctx: Context) -> StepResult:
     lines = [f"Closed-loop flexible vehicle with the gain schedule and the bending filter, "
              f"coefficients varying along the trajectory, {t0:.1f}-{t1:.1f} s at {dt * 1e3:.0f} ms "
              f"(winds faded in over {ramp:.0f} s): {res_s.n_profiles} synthetic design profiles "
-             f"and {res_e.n_profiles} ensemble profiles.", "",
+             f"and {res_e.n_profiles} ensemble profiles, each flown less the design mean wind "
+             f"the pitch program anticipates"
+             f"{'' if bias is not None else ' (none: a calm-air program)'}.", "",
              "| station | worst synthetic [N m] | ensemble 99 % [N m] | ensemble 99.8 % [N m] |",
              "|---|---|---|---|"]
     for s in stations:

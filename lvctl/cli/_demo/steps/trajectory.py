@@ -23,7 +23,7 @@ def trajectory(ctx: Context) -> StepResult:
     opts = AscentOptions(n_intervals=60 if ctx.fast else 100)
     sol = optimise_ascent(v, wind=wind, options=opts)
     csv = ctx.path("trajectory", "pitch.csv")
-    sol.to_csv(csv)
+    sol.to_csv(csv, wind=(wind.altitude_m, wind.wind_m_s))
     png = ctx.path("trajectory", "pitch_program.png")
     plot_ascent(sol, path=png, title=f"{v.name}: zero-lift turn with the design mean wind")
     nom = nominal_trajectory(sol)
@@ -32,6 +32,7 @@ def trajectory(ctx: Context) -> StepResult:
         speed_m_s=np.asarray(nom["speed_m_s"]), gamma_rad=np.asarray(nom["gamma_rad"]),
         mach=np.asarray(nom["mach"]), q_Pa=np.asarray(nom["q_Pa"]), path=str(csv))
     ctx.products["ascent"] = sol
+    ctx.products["design_wind"] = (np.asarray(wind.altitude_m), np.asarray(wind.wind_m_s))
     f, tm = sol.final, sol.times
     q = np.asarray(nom["q_Pa"])
     k = int(np.argmax(q))
@@ -59,9 +60,10 @@ def _given(ctx: Context, v) -> StepResult:
     """The pitch program given with ``--trajectory`` (checked against the vehicle)."""
     import shutil
 
-    from lvctl.models import read_trajectory, with_trajectory
+    from lvctl.models import read_design_wind, read_trajectory, with_trajectory
 
     traj = read_trajectory(ctx.trajectory)
+    ctx.products["design_wind"] = read_design_wind(ctx.trajectory)  # None: calm-air program
     nominal = with_trajectory(v, traj).nominal  # raises when beyond the powered flight
     ctx.products["trajectory"] = traj
     csv = ctx.path("trajectory", "pitch.csv")
