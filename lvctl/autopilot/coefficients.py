@@ -127,7 +127,14 @@ class RigidCoefficients:
         self._check("Z_alpha", self.Z_alpha < 0, "must be >= 0 (Z_alpha = q S C_Nalpha / m)")
         self._check("Z_beta", self.Z_beta > 0, "must be <= 0 (Z_beta = -T_c / m)")
         self._check(
-            "mu_beta", self.mu_beta <= 0, "must be > 0 (mu_beta = T_c (x_cg - x_gimbal) / I)"
+            "mu_beta", (self.mu_beta == 0) & (self.Z_beta == 0),
+            ": there is no gimballed thrust at that time (a coast, after burnout, or a "
+            "stage that does not gimbal), so the autopilot has no control there to design "
+            "or analyse; mu_beta = T_c (x_cg - x_gimbal) / I must be > 0",
+        )
+        self._check(
+            "mu_beta", self.mu_beta <= 0, "must be > 0 (mu_beta = T_c (x_cg - x_gimbal) / I: "
+            "a centre of mass at or aft of the gimbal turns the control around)"
         )
 
     def _check(self, name: str, bad: np.ndarray, what: str) -> None:
@@ -135,7 +142,8 @@ class RigidCoefficients:
             i = int(np.nonzero(bad)[0][0])
             v = float(getattr(self, name)[i])
             raise InputError(
-                f"RigidCoefficients: {name} = {v!r} at t = {_r(self.t_s[i])} s {what} "
+                f"RigidCoefficients: {name} = {v!r} at t = {_r(self.t_s[i])} s"
+                f"{'' if what.startswith(':') else ' '}{what} "
                 "in lvctl's conventions (docs/develop.md)"
             )
 

@@ -43,6 +43,15 @@ def rigid_coefficients(vehicle, trajectory=None, t_s=None) -> RigidCoefficients:
         t_s = np.asarray(traj.t_s, dtype=float)
     sd = slice_data(vehicle, np.atleast_1d(t_s), trajectory=trajectory, n_modes=0,
                     slosh=False, loads=False)
+    try:
+        return _coefficients(sd)
+    except InputError as exc:  # name the vehicle and the span it can be steered in
+        raise InputError(f"vehicle {vehicle.name!r} (gimballed thrust from 0 to "
+                         f"{vehicle.controlled_end_s:g} s): {exc}") from None
+
+
+def _coefficients(sd) -> RigidCoefficients:
+    """The coefficients of slice data ``sd`` (:func:`lvctl.models.slices.slice_data`)."""
     m, inertia, xcg = sd.mass_kg, sd.inertia_kg_m2, sd.x_cg_m
     na, tc = sd.normal_force_slope_N, sd.control_thrust_N
     return RigidCoefficients(

@@ -11,7 +11,7 @@ import math
 
 from lvctl.errors import InputError
 
-__all__ = ["count", "real", "SEED"]
+__all__ = ["count", "real", "SEED", "MAX_DELAY_S", "delay_fits"]
 
 
 def count(lo: int = 1, hi: int = 10_000):
@@ -51,6 +51,27 @@ def real(*, lo: float | None = None, hi: float | None = None, lo_open: bool = Fa
 
 #: Seeds of numpy's generators: 0 to 2**32 - 1.
 SEED = count(0, 2**32 - 1)
+
+#: Longest computation delay (``--delay-s``) accepted: 1 s, and 10 control periods. A
+#: flight computer's computation delay is a fraction of its frame (a few frames with
+#: transport lags); a delay of k periods adds k states (``z^-k``) to every sampled loop,
+#: so a nonsense value (1e6 s) would ask for millions of states. 1 s is also a full
+#: turn of phase at 1 Hz, far inside any launch vehicle's bending band: no loop with
+#: such a delay is stabilised.
+MAX_DELAY_S = 1.0
+MAX_DELAY_PERIODS = 10
+
+
+def delay_fits(delay_s: float, sample_time_s: float, source: str) -> None:
+    """Refuse a ``--delay-s`` longer than :data:`MAX_DELAY_PERIODS` control periods.
+
+    ``source`` names where ``sample_time_s`` came from (e.g. ``"--sample-time-s"``).
+    """
+    if delay_s > MAX_DELAY_PERIODS * sample_time_s * (1 + 1e-12):
+        raise InputError(f"--delay-s {delay_s:g}: more than {MAX_DELAY_PERIODS} control "
+                         f"periods of T_c = {sample_time_s:g} s ({source}); a computation "
+                         f"delay is at most a few frames (at most "
+                         f"{MAX_DELAY_PERIODS * sample_time_s:g} s here)")
 
 
 def time_window(args, t_first: float, t_last: float, *, start: float | None = None,

@@ -22,7 +22,7 @@ from lvctl.env.wind.split import RawinsondeResponse, split_profile
 from lvctl.cli._types import output_folder
 from lvctl.core.limits import require_memory
 from lvctl.errors import InputError
-from lvctl.io.atomic import atomic_write_dir
+from lvctl.io.atomic import atomic_outputs, atomic_write_dir
 from lvctl.io.table import write_table
 
 __all__: list[str] = []
@@ -126,8 +126,9 @@ def _plot(args) -> int:
     from lvctl.plot.wind import plot_profiles, plot_shear
 
     prof = read_profile(args.profile, azimuth_deg=args.azimuth_deg)
-    plot_profiles(prof, title=str(args.profile.name), path=args.out)
-    if args.shear_out is not None:
-        plot_shear(prof, title=str(args.profile.name), path=args.shear_out)
+    with atomic_outputs() as outs:  # both figures or neither; one name asked twice refused
+        plot_profiles(prof, title=str(args.profile.name), path=outs.path(args.out))
+        if args.shear_out is not None:
+            plot_shear(prof, title=str(args.profile.name), path=outs.path(args.shear_out))
     print(f"{args.out}: profile plot")
     return 0

@@ -18,7 +18,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from lvctl.cli._types import count, real, trajectory_fits
+from lvctl.cli._types import MAX_DELAY_S, count, real, trajectory_fits
 from lvctl.errors import InputError
 from lvctl.io import atomic_outputs
 
@@ -90,7 +90,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                     help="last slice [s] (default: end of schedule and trajectory)")
     lp.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
                     help="control period T_c [s] (default: the filter file's, else 0.025)")
-    lp.add_argument("--delay-s", type=real(lo=0.0), default=0.0, help="computation delay [s]")
+    lp.add_argument("--delay-s", type=real(lo=0.0, hi=MAX_DELAY_S), default=0.0,
+                    help=f"computation delay [s] (at most {MAX_DELAY_S:g})")
     lp.add_argument("--modes", type=count(0, 100),
                     help="bending modes kept (default: the vehicle's)")
     lp.add_argument("--no-slosh", action="store_true", help="leave out the slosh masses")

@@ -13,9 +13,9 @@ rest, so the winds fade in over ``--ramp-s`` seconds, which are left out of the 
 ``--length-m``) about the design mean wind; ``--winds DIR`` reads every CSV profile in a
 folder (lvctl.env.wind.read_ensemble_dir). The design mean wind is the one the pitch
 program was biased for (``--mean-wind CSV``, else the ``design_wind_m_s`` column that
-``optimise-pitch --wind`` writes into ``--trajectory``, else calm air): the zero-lift turn
-anticipates it, so each profile is flown less that mean (Ryan and Scoggins 1966). The autopilot is the
-schedule CSV of ``--schedule`` (``GainSchedule.from_csv``) with the filters of
+``optimise-pitch --wind`` writes into ``--trajectory``, else calm air): the zero-lift
+turn anticipates it, so each profile is flown less that mean (Ryan and Scoggins 1966).
+The autopilot is the schedule CSV of ``--schedule`` (``GainSchedule.from_csv``) with the filters of
 ``--filter`` (none without it), or, with ``--sleeper-autopilot``, Sleeper's (1966)
 attitude-attitude-rate law ``a0 = 0.501 - 0.002014 t``, ``a1 = 1.039 - 0.00449 t`` s with
 his 0.239 Hz lag filter, designed for a Saturn V (``--no-lag`` leaves the lag out). No

@@ -8,7 +8,16 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, output_folder, real, time_window, trajectory_fits
+from lvctl.cli._types import (
+    MAX_DELAY_PERIODS,
+    MAX_DELAY_S,
+    count,
+    delay_fits,
+    output_folder,
+    real,
+    time_window,
+    trajectory_fits,
+)
 import sys
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -37,7 +46,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--t-end", type=real(), help="last slice [s] (default: schedule end)")
     p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
                    help="control period T_c [s] (default: the filter file's, else 0.025)")
-    p.add_argument("--delay-s", type=real(lo=0.0), default=0.0, help="computation delay [s]")
+    p.add_argument("--delay-s", type=real(lo=0.0, hi=MAX_DELAY_S), default=0.0,
+                   help=f"computation delay [s] (at most {MAX_DELAY_S:g} s and "
+                        f"{MAX_DELAY_PERIODS} control periods)")
     p.add_argument("--modes", type=count(0, 100),
                    help="bending modes kept (default: the vehicle's)")
     p.add_argument("--no-slosh", action="store_true", help="leave out the slosh masses")
@@ -98,6 +109,8 @@ def run(args: argparse.Namespace) -> int:
         ff.sample_time_s if ff and ff.sample_time_s else 0.025)
     if not (np.isfinite(T) and T > 0):
         raise InputError(f"--sample-time-s {T!r} must be > 0")
+    delay_fits(args.delay_s, T, "--sample-time-s" if args.sample_time_s is not None else
+               f"the filter file {args.filter}" if ff and ff.sample_time_s else "the default")
     if ff:
         ff.check_sampling(T)
     if ff and ff.sample_time_s and abs(ff.sample_time_s - T) > 1e-12:
@@ -119,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "
                          "--trajectory (lvctl optimise-pitch writes one)")
     tt = np.asarray(traj.t_s, dtype=float)
+    sched.require_covers(float(sched.t_s[0]), float(sched.t_s[-1]), args.schedule)  # 2 rows
     t0, t1 = time_window(args, float(tt[0]), float(tt[-1]),
                          start=max(float(sched.t_s[0]), float(tt[0])),
                          end=min(float(sched.t_s[-1]), float(tt[-1])),

@@ -20,7 +20,9 @@ import pkgutil
 import signal
 import sys
 import traceback
+import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
 from lvctl.core.toml import tracking_inputs
 from lvctl.errors import LvctlError, SolveError, Terminated, clear_signals, note_signal
@@ -60,6 +62,23 @@ def _os_message(exc: OSError) -> str:
     return f"{' -> '.join(paths)}: {what}" if paths else f"operating-system error: {exc}"
 
 
+def _one_line_warnings(name: str):
+    """A ``warnings.showwarning`` printing one line (no source excerpt) on stderr.
+
+    A numpy or scipy ``RuntimeWarning`` (an overflow, a division by zero) is a note
+    about a computation, not an error; the source line it prints means nothing to a
+    user of the command.
+    """
+    def show(message, category, filename, lineno, file=None, line=None):
+        parts = Path(filename).parts
+        where = "/".join(parts[len(parts) - 1 - parts[::-1].index("lvctl"):]) \
+            if "lvctl" in parts else Path(filename).name
+        print(f"{name}: warning: {message} ({category.__name__}, {where}:{lineno})",
+              file=sys.stderr)
+
+    return show
+
+
 def _on_sigterm(signum, frame):  # pragma: no cover - exercised in a subprocess test
     note_signal(signum)  # a solver that swallows the exception re-raises it (errors.py)
     raise Terminated()
@@ -93,7 +112,8 @@ def main(argv: Sequence[str] | None = None) -> int:
            signal.SIGINT: _install(signal.SIGINT, _on_sigint,
                                    only_if=signal.default_int_handler)}
     try:
-        with tracking_inputs():  # an output may not replace a file the command read
+        with tracking_inputs(), warnings.catch_warnings():  # outputs may not replace inputs
+            warnings.showwarning = _one_line_warnings(name)
             return int(args.func(args) or 0)
     except SolveError as exc:
         print(f"{name}: solver failed: {exc}", file=sys.stderr)

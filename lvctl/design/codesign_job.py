@@ -107,6 +107,15 @@ class CodesignJob:
                 raise InputError(f"codesign: {name}={v!r} must be an integer >= 2")
         if not (math.isfinite(self.blend_error) and 0 <= self.blend_error < 1):
             raise InputError(f"codesign: blend_error={self.blend_error!r} must be in [0, 1)")
+        # what the filter file's [schedule] will be held to (ScheduleTargets), known now
+        if self.knots_t_s is not None and len(self.knots_t_s) < 2:
+            raise InputError(f"codesign: knots_t_s={self.knots_t_s!r}: a schedule needs at "
+                             "least two knots")
+        g, lo = self.guidance_omega_rad_s, self.omega_bounds_rad_s[0]
+        if g is not None and g >= lo:
+            raise InputError(f"codesign: guidance_omega_rad_s={g!r} must be below the lowest "
+                             f"omega_c searched, omega_bounds_rad_s[0]={lo!r}: the drift "
+                             "guidance is an outer loop, slower than the attitude loop")
         if not isinstance(self.search, CodesignOptions):
             raise InputError(f"codesign: search={self.search!r} is not a CodesignOptions")
 

@@ -55,6 +55,8 @@ from lvctl.io import atomic_write
 from lvctl.models.blend import with_rate_blend
 from lvctl.signoff.vehicle_loops import FilterSet
 from lvctl.vehicle import RateBlend
+from lvctl.vehicle.equipment import MAX_BLEND_WEIGHT
+from lvctl.vehicle._reader import MAX_NAME_CHARS, fmt_value, text_problem
 
 __all__ = ["FilterSection", "FilterFile", "ScheduleTargets", "SECTION_KINDS", "read_filter",
            "write_filter"]
@@ -111,6 +113,18 @@ class FilterSection:
             if den[0] == 0 or len(num) > len(den):
                 raise InputError(f"{where}: den = {den!r} must have a non-zero leading "
                                  f"coefficient and num = {num!r} no higher degree")
+            if not any(num):
+                raise InputError(f"{where}.num = {num!r}: all zero, a filter of zero gain "
+                                 "(it opens the loop)")
+            if den[-1] == 0:
+                raise InputError(f"{where}.den = {den!r} ends in 0: a pole at s = 0 (an "
+                                 "integrator, infinite gain at zero frequency) is no filter")
+            with np.errstate(all="ignore"):
+                scaled = np.asarray(num + den, dtype=float) / float(den[0])
+            if not np.all(np.isfinite(scaled)):
+                raise InputError(f"{where}: num = {num!r}, den = {den!r}: divided by the "
+                                 f"leading coefficient den[0] = {den[0]!r} the coefficients "
+                                 "overflow (scale them)")
             return control.tf(num, den)
         for k in req:
             v = self.params[k]
@@ -166,6 +180,13 @@ class FilterFile:
         """``vehicle`` with this design's sensor blend (unchanged when it has none)."""
         if self.rate_blend is None:
             return vehicle
+        t_end = float(vehicle.t_end_s)
+        t = self.rate_blend.t_s
+        k = next((j for j, x in enumerate(t) if x > t_end + 1e-6), None)
+        if k is not None:
+            raise InputError(f"{self.path or '<filter>'}: rate_blend.t_s[{k}] = {t[k]!r} s is "
+                             f"beyond the flight of vehicle {vehicle.name!r} (it ends at "
+                             f"{t_end:g} s): the blend table was made for another flight")
         try:
             return with_rate_blend(vehicle, self.rate_blend)
         except InputError as exc:
@@ -196,6 +217,21 @@ class FilterFile:
         With a ``sample_time_s`` also checks every section against its Nyquist
         frequency (:meth:`check_sampling`).
         """
+        where = self.path or "<filter>"
+        bad = text_problem(str(self.name), max_chars=2 * MAX_NAME_CHARS)  # vehicle + suffix
+        if bad:
+            raise InputError(f"{where}: name = {fmt_value(self.name)}: {bad}")
+        T = self.sample_time_s
+        lo, hi = SAMPLE_TIME_RANGE_S
+        if T is not None and not lo <= T <= hi:
+            raise InputError(f"{where}: sample_time_s = {T!r} is outside [{lo:g}, {hi:g}] s: "
+                             "2 Hz to 10 kHz, where flight computers run their control "
+                             "loops (10 Hz to a few kHz)")
+        e = self.design.get("blend_error", 0.0)
+        if isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 <= e <= MAX_BLEND_ERROR:
+            raise InputError(f"{where}: design.blend_error = {e!r} must be a number in "
+                             f"[0, {MAX_BLEND_ERROR:g}] (an error of the blend weights as a "
+                             "fraction of them, as --blend-error)")
         self.forward_filter()
         self.channel_filters()
         if self.sample_time_s:
@@ -246,6 +282,15 @@ def _num(d, key, where, *, positive=True):
         raise InputError(f"{where}: {key} = {v!r} must be a finite number > 0")
     return float(v)
 
+
+#: Control periods accepted in a filter file, s: flight computers run their control loops
+#: at 10 Hz to a few kHz (the bundled designs at 40 Hz); 1e-4 s is 10 kHz, 0.5 s is 2 Hz
+#: (slower, a rigid-body loop at 0.1 to 0.3 Hz is closed with too little phase left).
+SAMPLE_TIME_RANGE_S = (1.0e-4, 0.5)
+#: Largest ``[design] blend_error`` (fraction of the blend weights), as ``--blend-error``
+#: of ``lvctl stability`` and ``lvctl codesign``: an error of 90 % of a weight is no
+#: longer a tolerance of the table but a different blend.
+MAX_BLEND_ERROR = 0.9
 
 #: Most sections in one channel and highest order of a ``tf`` section: beyond them the
 #: cascade's polynomials lose all precision (and no flight filter is that long).
@@ -353,6 +398,11 @@ def _rate_blend(d, where):
             raise InputError(f"{where}.{k} = {v!r}: need a list of finite numbers")
     if len(t) != len(w):
         raise InputError(f"{where}: t_s has {len(t)} entries, weight {len(w)}")
+    k = next((j for j, e in enumerate(w) if abs(e) > MAX_BLEND_WEIGHT), None)
+    if k is not None:
+        raise InputError(f"{where}.weight[{k}] = {w[k]!r}: beyond +/-{MAX_BLEND_WEIGHT:g}, the "
+                         "bound of a vehicle file's sensors.rate_blend (a weight that large "
+                         "multiplies the gyros' noise by it)")
     if any(b <= a for a, b in zip(t, t[1:], strict=False)):
         raise InputError(f"{where}.t_s = {t!r} must increase")
     return RateBlend(station_m=float(x), t_s=tuple(float(e) for e in t),

@@ -66,11 +66,20 @@ class ScheduleTargets:
                              "> 0")
         if not all(0 < z < 1 for z in self.zeta_c):
             raise InputError(f"{self.where}.zeta_c = {list(self.zeta_c)!r} must lie in (0, 1)")
+        if n < 2:
+            raise InputError(f"{self.where}.t_s = {list(self.t_s)!r}: one knot; a schedule "
+                             "needs at least two (a constant target is --omega-c and "
+                             "--zeta-c of lvctl schedule, without a file)")
         g = self.guidance_omega_rad_s
         if g is not None and (isinstance(g, bool) or not isinstance(g, (int, float))
                               or not math.isfinite(g) or g <= 0):
             raise InputError(f"{self.where}.guidance_omega_rad_s = {g!r} must be a finite "
                              "number > 0")
+        if g is not None and g >= min(self.omega_c_rad_s):
+            raise InputError(f"{self.where}.guidance_omega_rad_s = {g!r} must be below the "
+                             f"lowest omega_c_rad_s = {min(self.omega_c_rad_s)!r}: the drift "
+                             "guidance is an outer loop and must be slower than the attitude "
+                             "loop it steers")
 
     def omega_rule(self):
         """``omega_c(t)`` for :func:`lvctl.autopilot.design_schedule`."""
@@ -101,6 +110,12 @@ class ScheduleTargets:
         -------
         lvctl.autopilot.GainSchedule
         """
+        t_end = float(vehicle.t_end_s)
+        k = next((j for j, x in enumerate(self.t_s) if x > t_end + 1e-6), None)
+        if k is not None:
+            raise InputError(f"{self.where}.t_s[{k}] = {self.t_s[k]!r} s is beyond the flight "
+                             f"of vehicle {vehicle.name!r} (it ends at {t_end:g} s): the "
+                             "targets were designed for another flight")
         station = None if self.law == "attitude" else (
             vehicle.sensors.accelerometer_m if accelerometer_station_m is None
             else accelerometer_station_m)

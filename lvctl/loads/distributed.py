@@ -15,7 +15,24 @@ from lvctl.errors import InputError
 from lvctl.loads.model import LoadModel
 from lvctl.loads.simulate import LoadResult, concat_results, simulate_batch
 
-__all__ = ["simulate_ensemble", "chunk_bounds"]
+__all__ = ["simulate_ensemble", "chunk_bounds", "SchedulerError"]
+
+
+class SchedulerError(InputError):
+    """The Dask scheduler at ``address`` cannot be reached or is not a Dask scheduler.
+
+    Parameters
+    ----------
+    address : str
+        The address given.
+    reason : str
+        What went wrong (without the address).
+    """
+
+    def __init__(self, address: str, reason: str):
+        self.address = address
+        self.reason = reason
+        super().__init__(f"Dask scheduler {address!r}: {reason}")
 
 
 def chunk_bounds(n_profiles: int, chunk_size: int | None) -> list[tuple[int, int]]:
@@ -36,7 +53,12 @@ def _client(scheduler):
         try:
             return Client(scheduler, timeout="10s"), True
         except (OSError, TimeoutError) as exc:
-            raise InputError(f"cannot reach Dask scheduler {scheduler!r}: {exc}") from None
+            raise SchedulerError(scheduler, f"cannot reach it: {exc}") from None
+        except (MemoryError, Exception) as exc:  # noqa: BLE001 - any other handshake failure
+            # another server on the port (HTTP, ...): distributed reads its reply as a
+            # message header and may ask for exabytes (MemoryError) or fail to decode it
+            raise SchedulerError(scheduler, "the server there did not answer as a Dask "
+                                 f"scheduler ({type(exc).__name__}: {exc})"[:300]) from None
     raise InputError(f"scheduler must be an address or a dask.distributed.Client, "
                      f"got {type(scheduler).__name__}")
 

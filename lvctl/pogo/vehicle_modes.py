@@ -251,9 +251,10 @@ def feed_with_vehicle_modes(feed: FeedSystem, vehicle) -> FeedSystem:
     Raises
     ------
     FeedError
-        No line has both stations, a station is off the vehicle's beam, or a
-        ``vehicle_modes.t_s`` outside the beam's mass snapshots (naming the feed
-        file, the field and the value).
+        No line has both stations, a station is off the vehicle's beam, a tank
+        reaching past the stage that burns it (the next stage's gimbal plane, or the
+        nose), or a ``vehicle_modes.t_s`` outside the beam's mass snapshots (naming
+        the feed file, the field and the value).
     VehicleError
         The vehicle has no beam or no ``EA_N``.
     """
@@ -276,6 +277,8 @@ def feed_with_vehicle_modes(feed: FeedSystem, vehicle) -> FeedSystem:
                 problems.append(f"lines[{j}].{key}: off the beam of vehicle {vehicle.name!r} "
                                 f"[{x0}, {x1}] m (got {x!r})")
     t = spec.t_s if spec.t_s is not None else default_mode_times(vehicle)
+    if not problems:
+        problems += _tanks_in_stage(feed, vehicle, chosen, t)
     tm = (beam.mass[0].t_s, beam.mass[-1].t_s)
     out = np.flatnonzero((t < tm[0] - 1e-9) | (t > tm[1] + 1e-9))
     if out.size:
@@ -290,6 +293,41 @@ def feed_with_vehicle_modes(feed: FeedSystem, vehicle) -> FeedSystem:
         n_elements=spec.n_elements,
     )
     return replace(feed, modes=modes)
+
+
+def _tanks_in_stage(feed, vehicle, chosen, t_s) -> list[str]:
+    """Problems of the chosen lines' tanks that reach past the stage burning over ``t_s``.
+
+    A tank (outlet station plus its fullest height) must end below the next stage's
+    gimbal plane, else below the nose.
+
+    A feed file written for another vehicle (the Saturn V's 15 m LOX tank at 18.2 m on
+    a vehicle whose second stage starts at 22 m) is refused, not silently flown.
+    """
+    t = np.asarray(t_s, dtype=float)
+    lo, hi = float(t.min()), float(t.max())
+    burning = [st for st in vehicle.stages if st.t_ignition_s <= hi and st.t_burnout_s >= lo]
+    g = max((st.gimbal_station_m for st in burning), default=0.0)
+    above = sorted((st.gimbal_station_m, st.name) for st in vehicle.stages
+                   if st.gimbal_station_m > g + 1e-9)
+    length = float(vehicle.geometry.length_m)
+    top, what = ((above[0][0], f"the gimbal plane of stage {above[0][1]!r}") if above
+                 else (length, "the nose"))
+    out = []
+    for j, ln in enumerate(feed.lines):
+        if ln.name not in chosen:
+            continue
+        sched = feed.tank_height_schedule.get(ln.name)
+        h = max([float(ln.tank_height_m)] + ([float(np.max(sched[1]))] if sched else []))
+        x_top = float(ln.tank_station_m) + h
+        if x_top > top + 1e-6 * max(1.0, top):
+            out.append(f"lines[{j}].tank_station_m: the {ln.name!r} tank, "
+                       f"{float(ln.tank_station_m):g} m + tank_height_m {h:g} m = {x_top:g} m, "
+                       f"reaches past {what} of vehicle {vehicle.name!r} at {top:g} m "
+                       f"(vehicle length {length:g} m; stage(s) burning at {lo:g}-{hi:g} s: "
+                       f"{', '.join(st.name for st in burning) or 'none'}): a feed file for "
+                       "another vehicle?")
+    return out
 
 
 BUNDLED_FEEDS = {"saturn_v_class": "saturn_v_feed.toml", "h1_class": "h1_feed.toml"}

@@ -13,7 +13,12 @@ import numpy as np
 from lvctl.vehicle._reader import Problems
 from lvctl.vehicle.schema import _f, _opt, _same_length
 
-__all__ = ["Slosh", "Actuator", "RateBlend", "Sensors", "LoadStation"]
+__all__ = ["Slosh", "Actuator", "RateBlend", "Sensors", "LoadStation", "MAX_BLEND_WEIGHT"]
+
+#: Largest weight |w| of a blended rate gyro (here and in a filter file's
+#: ``[rate_blend]``): a weight beyond the two gyros extrapolates their slopes and
+#: multiplies each gyro's noise by |w|; beyond 5 the blend measures noise, not rate.
+MAX_BLEND_WEIGHT = 5.0
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,16 @@ class Actuator:
     position_limit_rad: float = _f(positive=True)
     rate_limit_rad_s: float = _f(positive=True)
 
+    def _check(self, path: str, problems: Problems) -> None:
+        # an undamped servo (damping 0) has its oscillatory pair on the imaginary axis:
+        # every loop through it is at best marginally stable, its frequency response is
+        # infinite at freq_hz and no margin is defined; flown servos have 0.02 (Saturn V,
+        # Sleeper) to 0.7, so 0 is a missing value, not a design
+        if self.damping == 0.0:
+            problems.add(f"{path}.damping", "0 is an undamped servo (poles on the imaginary "
+                         "axis: no loop through it has a margin); give the servo's damping, "
+                         "0.02 to 0.7 in flown TVC actuators", self.damping)
+
 
 @dataclass(frozen=True)
 class RateBlend:
@@ -57,7 +72,7 @@ class RateBlend:
 
     station_m: float = _f()
     t_s: tuple[float, ...] = _f(increasing=True, nonnegative=True)
-    weight: tuple[float, ...] = _f(min=-5.0, max=5.0)
+    weight: tuple[float, ...] = _f(min=-MAX_BLEND_WEIGHT, max=MAX_BLEND_WEIGHT)
 
     def _check(self, path: str, problems: Problems) -> None:
         _same_length(self, ("t_s", "weight"), path, problems)

@@ -12,7 +12,12 @@ from dataclasses import dataclass
 from lvctl.vehicle._reader import Problems
 from lvctl.vehicle.schema import _f, _opt, _same_length
 
-__all__ = ["NominalTrajectory", "Target", "Mission"]
+__all__ = ["NominalTrajectory", "Target", "Mission", "ALTITUDE_RANGE_M"]
+
+#: Altitudes a trajectory may hold, m (the ``[nominal]`` table and the trajectory CSV
+#: reader, :func:`lvctl.models.read_trajectory`): the lowest land is the Dead Sea shore
+#: at -430 m; 1000 km is above any ascent's burnout.
+ALTITUDE_RANGE_M = (-500.0, 1.0e6)
 
 
 @dataclass(frozen=True)
@@ -30,6 +35,15 @@ class NominalTrajectory:
     def _check(self, path: str, problems: Problems) -> None:
         names = ("t_s", "altitude_m", "speed_m_s", "gamma_rad", "mach", "q_Pa", "downrange_m")
         _same_length(self, names, path, problems)
+        if len(self.t_s) < 2:
+            problems.add(f"{path}.t_s", "one row: a trajectory needs at least two (as a "
+                         "trajectory CSV does)", self.t_s)
+        lo, hi = ALTITUDE_RANGE_M
+        for k, h in enumerate(self.altitude_m):
+            if not lo <= h <= hi:
+                problems.add(f"{path}.altitude_m[{k}]", f"outside [{lo:g}, {hi:g}] m (the "
+                             "lowest land is at -430 m; the trajectory CSV reader's bound)", h)
+                break
 
 
 @dataclass(frozen=True)

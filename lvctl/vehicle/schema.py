@@ -210,6 +210,13 @@ class Stage:
                 f"exceeds thrust_vac_N = {fmt_value(self.thrust_vac_N)}",
                 self.thrust_sl_N,
             )
+        if self.isp_sl_s is not None and self.isp_sl_s > self.isp_vac_s:
+            problems.add(
+                f"{path}.isp_sl_s",
+                f"exceeds isp_vac_s = {fmt_value(self.isp_vac_s)} (ambient pressure only "
+                "lowers a nozzle's specific impulse)",
+                self.isp_sl_s,
+            )
         t = self.mass.t_s
         tol = 1e-6
         if t[0] > self.t_ignition_s + tol or t[-1] < self.t_end_s - tol:

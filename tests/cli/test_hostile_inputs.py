@@ -120,3 +120,12 @@ def test_filters_too_long_or_not_numbers_are_refused(tmp_path, capsys, schedule_
                     "--slices", "2", "--no-plots", "--report", tmp_path / "r"], capsys)
     assert rc == 2 and f"{f}: {text}" in err, err
     assert not (tmp_path / "r").exists()
+
+
+def test_two_outputs_of_one_name_are_refused(tmp_path, capsys):
+    w = tmp_path / "w.csv"
+    w.write_text("altitude_m,wind_m_s\n0,0\n1000,3\n2000,4\n")
+    png = tmp_path / "p.png"
+    rc, err = _run(["wind", "plot", w, "--out", png, "--shear-out", png], capsys)
+    assert rc == 2 and f"{png}: asked for twice in one command" in err, err
+    assert not png.exists()

@@ -178,6 +178,8 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_loads.py:lvctl.env.wind": _HELP + "scipy.stats (env.wind.ensemble)",
     "lvctl/cli/cmd_loads.py:lvctl.io": _PENDING + "io.table, io.atomic: loaded by --help",
     "lvctl/cli/cmd_loads.py:lvctl.loads": _HELP + "scipy (loads.distributed, loads.statistics)",
+    "lvctl/cli/cmd_loads.py:lvctl.loads.distributed":
+        _HELP + "scipy (loads.distributed -> loads.simulate); SchedulerError, not exported",
     "lvctl/cli/cmd_loads.py:lvctl.plot.loads": _HELP + "matplotlib",
     "lvctl/cli/cmd_loads.py:lvctl.vehicle": _LOADED,
     "lvctl/cli/cmd_modes.py:lvctl.models.modal_tables":

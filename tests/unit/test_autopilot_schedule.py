@@ -130,12 +130,12 @@ def test_csv_round_trip_is_exact(tmp_path):
         assert np.array_equal(getattr(back, k), getattr(s, k)), k
     header = [ln for ln in p.read_text().splitlines() if not ln.startswith("#")][0]
     assert header.startswith("time_s,a0,a1_s,g2_s2_per_m,")
-    # awkward doubles survive too
+    # awkward doubles survive too (within the reader's plausible ranges, CSV_LIMITS)
     odd = GainSchedule(
         t_s=[0.0, 0.1, 1 / 3],
         a0=[-0.0, 1e-300, np.pi],
         a1_s=[5e-324, 1.0, 2.0],
-        g2_s2_per_m=[0.1 + 0.2, 0.0, 1e300],
+        g2_s2_per_m=[0.1 + 0.2, 0.0, np.nextafter(1e3, 0.0)],  # the largest gain read back
         b0=[0, 0, 0],
         omega_c_rad_s=[1, 1, 1],
         zeta_c=[0.5, 0.5, 0.5],

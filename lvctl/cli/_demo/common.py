@@ -13,8 +13,7 @@ DESIGN_FILTER = "saturn_v_filter_blended.toml"
 
 #: Bundled vehicle -> the design shipped for it (``lvctl/examples/``), made by ``lvctl
 #: codesign`` for that vehicle; a vehicle not listed (or a modified copy) is co-designed.
-SHIPPED_DESIGNS = {"saturn_v_class": DESIGN_FILTER,
-                   "atlas_v_401_class": "atlas_v_401_class_filter.toml"}
+SHIPPED_DESIGNS = {"saturn_v_class": DESIGN_FILTER}
 
 
 @dataclass(frozen=True)
