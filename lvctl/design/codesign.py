@@ -38,7 +38,7 @@ from lvctl.autopilot.design import InfeasibleDesignError
 from lvctl.core.options import resolve_options
 from lvctl.design.options import CodesignOptions
 from lvctl.design.templates import dispersed_plants
-from lvctl.errors import InputError
+from lvctl.errors import InputError, raise_if_signalled
 from lvctl.filters import low_pass_1, low_pass_2
 from lvctl.stability.filtered import filter_response
 from lvctl.stability.freqresp import freqresp_batch
@@ -313,7 +313,13 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
     except (KeyboardInterrupt, SystemExit) as exc:
         return _stopped(prob, best, n_eval, "interrupted", exc)
     except BaseException as exc:  # SIGTERM arrives as the CLI's Terminated
-        if isinstance(exc, Exception) or best["x"] is None:
+        if isinstance(exc, Exception):
+            # a library that calls back into Python (CasADi, scipy) may turn the
+            # interrupt into an error of its own: the signal record says what happened
+            try:
+                raise_if_signalled()
+            except BaseException as sig:
+                return _stopped(prob, best, n_eval, "interrupted", sig)
             raise
         return _stopped(prob, best, n_eval, "interrupted", exc)
     if over_budget():

@@ -16,14 +16,18 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
-from lvctl.errors import SolveError
 from lvctl.models.ascent import ascent_model
+from lvctl.errors import SolveError
+from lvctl.trajectory.guess import (no_zero_lift_turn, search_kick, wind_failure,
+                                    zero_lift_starts)
 from lvctl.trajectory.kernels import shooting_kernels
 from lvctl.trajectory.options import AscentOptions, resolve_targets
-from lvctl.trajectory.phases import TIME_NAMES, build_phases, state_scale
+from lvctl.trajectory.grid import build_phases
+from lvctl.trajectory.phases import TIME_NAMES, state_scale
 from lvctl.trajectory.problem import solve_nlp
 from lvctl.trajectory.program import PitchProgram
 from lvctl.trajectory.segments import vehicle_segments
@@ -33,6 +37,7 @@ from lvctl.trajectory.warmstart import RollOut
 __all__ = ["optimise_ascent"]
 
 _KICK_DURATION0_S = 5.0
+_RELAX_SPEED = (0.03, 0.015)  # continuation: speed targets 3 % and 1.5 % lower
 _ORBIT_GUESS_GAMMA = math.radians(20.0)  # at the end of the burn holding the zero-lift end
 
 
@@ -105,6 +110,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
     """
     opts = options or AscentOptions()
     tg = resolve_targets(vehicle, opts)
+    has_wind = wind is not None or model is not None
     if model is None:
         model = ascent_model(vehicle, wind=wind, rotating=opts.rotating_earth)
     segs = vehicle_segments(vehicle, last_stage=tg.stage)
@@ -127,7 +133,8 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
     n_guess = max(40, opts.n_intervals // 2)
 
     def fly(rate, tms, hold=None, n=n_guess):
-        ph = build_phases(segs, tms, n_intervals=n, fixed=fixed)
+        ph = build_phases(segs, tms, n_intervals=n, fixed=fixed,
+                          transition_max_s=opts.transition_max_s)
         Z, R = roller.roll_out(ph, tms, kick_rate_rad_s=rate, hold_stage=hold)
         t, x, th, _, out, _ = _node_series(model, ph, [z * state_scale(m0)[:, None] for z in Z],
                                            R, tms)
@@ -143,10 +150,14 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         return roller.kick_end(segs, tk, rate, kick_duration_s=_KICK_DURATION0_S,
                                duration_max_s=opts.transition_max_s)
 
-    def aim(rate):
+    def zl_start(rate, policy):
+        if policy is None:  # where alpha comes back to zero; else jump onto zero lift
+            return kick_end(rate) or tk + _KICK_DURATION0_S + 10.0
+        return tk + _KICK_DURATION0_S + policy
+
+    def aim(rate, policy):
         tms = dict(times)
-        # where alpha comes back to zero after the kick; else the guess jumps onto zero lift
-        tms["t_zero_lift_start_s"] = kick_end(rate) or tk + _KICK_DURATION0_S + 10.0
+        tms["t_zero_lift_start_s"] = zl_start(rate, policy)
         if "t_zero_lift_end_s" not in fixed:
             tms["t_zero_lift_end_s"] = t_bo - 0.5
         _, _, _, t, x, out = fly(rate, tms)
@@ -163,36 +174,54 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         t_ref = _seg_containing(segs, tz).t1_s
         return float(np.interp(t_ref, t, x[3])) - _ORBIT_GUESS_GAMMA
 
-    # scan the kick rate, then bisect the first bracket (too weak -> too strong)
-    scan = np.linspace(math.radians(0.02), opts.kick_rate_max_rad_s, 13)
-    roller.kick_ends(segs, tk, scan, kick_duration_s=_KICK_DURATION0_S,
-                     duration_max_s=opts.transition_max_s)  # all scan rates in one call
-    with np.errstate(all="ignore"):
-        f = [aim(r) for r in scan]
-        rate = scan[int(np.argmin(np.abs(f)))]
-        for k in range(len(scan) - 1):
-            if f[k] > 0 >= f[k + 1]:
-                lo, hi = scan[k], scan[k + 1]
-                for _ in range(12):
-                    mid = 0.5 * (lo + hi)
-                    if aim(mid) > 0:
-                        lo = mid
-                    else:
-                        hi = mid
-                rate = lo
-                break
-    times["t_zero_lift_start_s"] = kick_end(rate) or tk + _KICK_DURATION0_S + 10.0
-    _, _, _, t, x, out = fly(rate, times)
-    q_pk, t_pk, tz = q_end(t, out)
-    if not (np.all(np.isfinite(x)) and math.isfinite(q_pk)) or np.min(x[0]) < -1.0:
-        raise SolveError("ascent optimisation failed: no usable warm start (the simulated "
-                         "zero-lift turn crashes for every kick rate)", status="warm_start_failed",
-                         iterations=0)
-    if "t_zero_lift_end_s" not in fixed:
-        times["t_zero_lift_end_s"] = tz
+    def final_times(rate, policy):
+        tms = dict(times)
+        tms["t_zero_lift_start_s"] = zl_start(rate, policy)
+        _, _, _, t, x, out = fly(rate, tms)
+        q_pk, t_pk, tz = q_end(t, out)
+        if "t_zero_lift_end_s" not in fixed:
+            tms["t_zero_lift_end_s"] = tz
+        return tms, q_pk, t_pk
+
+    def valid(rate, policy):
+        """The guess flies on the final grid (no crash, q peaks before the zero-lift end)."""
+        tms, q_pk, t_pk = final_times(rate, policy)
+        _, _, _, t, x, out = fly(rate, tms, hold, opts.n_intervals)
+        return bool(np.all(np.isfinite(x)) and math.isfinite(q_pk) and np.min(x[0]) >= -1.0
+                    and (opts.zero_lift_end == "time" or t_pk < tms["t_zero_lift_end_s"]))
+
+    # scan the kick rate, then bisect its brackets; if no zero-lift turn started where
+    # alpha comes back to zero flies, start it later (see lvctl.trajectory.guess)
     hold = None if tg.kind == "burnout" else tg.stage
     if not opts.free_cutoff:
         times["t_cutoff_s"] = t_bo
+    scan = np.linspace(math.radians(0.02), opts.kick_rate_max_rad_s, 13)
+    roller.kick_ends(segs, tk, scan, kick_duration_s=_KICK_DURATION0_S,
+                     duration_max_s=opts.transition_max_s)  # all scan rates in one call
+    policies = zero_lift_starts(tk + _KICK_DURATION0_S, _seg_containing(segs, tk).t1_s,
+                                opts.transition_min_s, opts.transition_max_s)
+    rate, fallback = None, None
+    with np.errstate(all="ignore"):
+        for policy in policies:
+            r, bracketed = search_kick(lambda r, p=policy: aim(r, p), scan,
+                                       valid=lambda r, p=policy: valid(r, p))
+            if r is not None and bracketed:
+                rate = r
+                break
+            if r is not None and fallback is None:
+                fallback = (r, policy)
+        if rate is None and fallback is not None:
+            rate, policy = fallback
+    if rate is None:
+        tms = dict(times, t_zero_lift_start_s=zl_start(scan[0], policies[-1]),
+                   t_zero_lift_end_s=t_bo - 0.5)
+        ph, _, _, t, x, out = fly(scan[0], tms)
+        modes = [p.mode for p in ph for _ in range(p.n + 1)]
+        raise no_zero_lift_turn(vehicle.name, {"t": t, "x": x, "out": out, "modes": modes,
+                                               "t_zl": tms["t_zero_lift_start_s"],
+                                               "rates": scan}, tg=tg, opts=opts,
+                                wind=has_wind)
+    times, q_pk, t_pk = final_times(rate, policy)
     phases, Z0, R0, *_ = fly(rate, times, hold, opts.n_intervals)
     bounds = _time_bounds(segs, times, fixed, tg, opts, t_pk)
     t_warm = time.perf_counter() - t_start - t_kern
@@ -201,9 +230,21 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         mu, R = model.planet.mu_m3_s2, model.planet.radius_m
         rp, ra = R + tg.perigee_m, R + tg.apogee_m
         orbit_target = (-mu / (rp + ra), 2.0 * mu * rp * ra / (rp + ra))
-    res = solve_nlp(model, phases, tg, opts, times=times, bounds=bounds, Z0=Z0, R0=R0,
-                    kick_rate0=rate, m0_kg=m0, q_ref_Pa=q_pk, orbit_target=orbit_target,
-                    kernels=kern)
+
+    def solve(targets, z0, r0, tms, rate0, q0):
+        return solve_nlp(model, phases, targets, opts, times=tms, bounds=bounds, Z0=z0, R0=r0,
+                         kick_rate0=rate0, m0_kg=m0, q_ref_Pa=q0, orbit_target=orbit_target,
+                         kernels=kern)
+
+    try:
+        res = solve(tg, Z0, R0, times, rate, q_pk)
+    except SolveError as err:
+        if not has_wind:
+            raise
+        guess = _node_series(model, phases, [z * state_scale(m0)[:, None] for z in Z0], R0,
+                             times)
+        res = _rescue(solve, err, vehicle.name, tg, segs, guess,
+                      (Z0, R0, times, rate, q_pk), m0)
     t, x, th, rates, out, modes = _node_series(model, phases, res["Z"], res["R"], res["times"])
     times = res["times"]
     nodes = _series(t, x, th, rates, out)
@@ -224,6 +265,37 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
                           program=program, times=times,
                           kick_rate_rad_s=res["kick_rate_rad_s"], final=final, targets=tg,
                           stats=stats)
+
+
+def _rescue(solve, err, name, tg, segs, guess, start, m0):
+    """After a failed solve in wind: continuation from relaxed targets, else explain.
+
+    A burnout target that the zero-lift turn through a strong wind reaches only with
+    (almost) all the propellant is an optimum at the edge of the feasible set, where
+    IPOPT can fail from the simulated guess. The continuation solves for speed targets
+    lower by :data:`_RELAX_SPEED` (each from the previous optimum), then the target. If
+    that fails, the error says why in physical terms, with the cutoff time the relaxed
+    optima extrapolate to (:func:`lvctl.trajectory.guess.wind_failure`).
+    """
+    if tg.kind != "burnout":
+        raise wind_failure(name, err, tg, guess) from None
+    scale = state_scale(m0)[:, None]
+    relaxed = []
+    for frac in _RELAX_SPEED:
+        try:
+            res = solve(replace(tg, speed_m_s=tg.speed_m_s * (1.0 - frac)), *start)
+        except SolveError:
+            break
+        relaxed.append((tg.speed_m_s * (1.0 - frac), res))
+        start = ([z / scale for z in res["Z"]], res["R"], res["times"],
+                 res["kick_rate_rad_s"], res["stats"]["q_peak_Pa"])
+    if not relaxed:
+        raise wind_failure(name, err, tg, guess) from None
+    try:
+        return solve(tg, *start)
+    except SolveError as err2:
+        raise wind_failure(name, err2, tg, guess, relaxed=relaxed,
+                           segment=segs[-1]) from None
 
 
 def _time_bounds(segs, times, fixed, tg, opts, t_peak):

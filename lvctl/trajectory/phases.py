@@ -24,13 +24,12 @@ import numpy as np
 
 from lvctl.trajectory.segments import Segment
 
-__all__ = ["Phase", "TIME_NAMES", "build_phases", "rk4", "rk4_step", "STATE_SCALE_NAMES",
+__all__ = ["Phase", "TIME_NAMES", "rk4", "rk4_step", "STATE_SCALE_NAMES",
            "state_scale", "roll_out", "natural_kick_end"]
 
 TIME_NAMES = ("t_kick_s", "t_kick_end_s", "t_zero_lift_start_s", "t_zero_lift_end_s",
               "t_cutoff_s")
 STATE_SCALE_NAMES = ("h_m", "s_m", "V_m_s", "gamma_rad", "m_kg", "theta_rad")
-_EARLY_STEP_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -112,60 +111,6 @@ def rk4_step(model, m0_kg, *, inputs=()) -> ca.Function:
     z1 = rk4(model, m0_kg, z, rate, t0, dt, par)
     names = ["z", "rate", "t0", "dt", "par"] + [f"d{i}" for i in range(len(inputs))]
     return ca.Function("ascent_rk4", [z, rate, t0, dt, par, *inputs], [z1], names, ["z_next"])
-
-
-def build_phases(segments, times: dict, *, n_intervals: int, fixed: set) -> list[Phase]:
-    """Cut the segments at the mode-switch times and share out the intervals.
-
-    Parameters
-    ----------
-    segments : sequence of Segment
-        Up to the target burn (its last one holds the cutoff).
-    times : dict
-        Guess of each name in :data:`TIME_NAMES`.
-    n_intervals : int
-        Total shooting intervals (each phase gets at least one).
-    fixed : set of str
-        Decision times held fixed (they become float boundaries).
-
-    Returns
-    -------
-    list of Phase
-    """
-    tk, tke, tzs, tz, tf = (times[k] for k in TIME_NAMES)
-
-    def mode_at(t):
-        if t < tk:
-            return "vertical"
-        if t < tke:
-            return "kick"
-        if t < tzs:
-            return "transition"
-        if t < tz:
-            return "zero_lift"
-        return "free"
-
-    marks = sorted(((times[k], k) for k in TIME_NAMES[:4]), key=lambda p: p[0])
-    raw = []
-    for seg in segments:
-        if seg.t0_s >= tf - 1e-9:
-            break
-        cuts = [(seg.t0_s, seg.t0_s)] + [(v, (v if k in fixed else k)) for v, k in marks
-                                         if seg.t0_s < v < seg.t1_s - 1e-9]
-        end = min(seg.t1_s, tf)
-        cuts.append((end, "t_cutoff_s" if abs(end - tf) < 1e-12 and "t_cutoff_s" not in fixed
-                     else end))
-        for (a, ta), (b, tb) in zip(cuts[:-1], cuts[1:], strict=True):
-            mode = "coast" if seg.coast else mode_at(0.5 * (a + b))
-            raw.append((mode, seg, ta, tb, b - a, seg.drop_kg if a == seg.t0_s else 0.0))
-    total = sum(r[4] for r in raw)
-    phases = []
-    for mode, seg, ta, tb, dur, drop in raw:
-        n = max(1, int(round(n_intervals * dur / total)))
-        if mode in ("vertical", "kick", "transition"):  # low speed: the turn is most sensitive here
-            n = max(n, int(math.ceil(dur / _EARLY_STEP_S)))
-        phases.append(Phase(mode, seg, ta, tb, n, drop))
-    return phases
 
 
 def roll_out(model, phases, times: dict, m0_kg: float, *, kick_rate_rad_s: float,

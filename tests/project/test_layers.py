@@ -176,6 +176,7 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_loads.py:lvctl.autopilot": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.design.filter_file": _HELP + f"cvxpy, {_CTRL}",
     "lvctl/cli/cmd_loads.py:lvctl.env.wind": _HELP + "scipy.stats (env.wind.ensemble)",
+    "lvctl/cli/cmd_loads.py:lvctl.env.wind.measured": _HELP + "scipy (wind readers, --mean-wind)",
     "lvctl/cli/cmd_loads.py:lvctl.io": _PENDING + "io.table, io.atomic: loaded by --help",
     "lvctl/cli/cmd_loads.py:lvctl.loads": _HELP + "scipy (loads.distributed, loads.statistics)",
     "lvctl/cli/cmd_loads.py:lvctl.loads.distributed":

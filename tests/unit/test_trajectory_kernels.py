@@ -15,7 +15,8 @@ import pytest
 
 from lvctl.models.ascent import ascent_model
 from lvctl.trajectory.kernels import shooting_kernels
-from lvctl.trajectory.phases import build_phases, natural_kick_end, rk4_step, roll_out
+from lvctl.trajectory.grid import build_phases
+from lvctl.trajectory.phases import natural_kick_end, rk4_step, roll_out
 from lvctl.trajectory.problem import _derivative_functions
 from lvctl.trajectory.segments import vehicle_segments
 from lvctl.trajectory.warmstart import RollOut
