@@ -129,10 +129,10 @@ def main(argv: Sequence[str] | None = None) -> int:
               "asked for)", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"{name}: interrupted; nothing partial was written", file=sys.stderr)
+        print(f"{name}: interrupted; no file was left half-written", file=sys.stderr)
         return 130
     except Terminated:
-        print(f"{name}: terminated; nothing partial was written", file=sys.stderr)
+        print(f"{name}: terminated; no file was left half-written", file=sys.stderr)
         return 143
     except Exception as exc:  # the last line: a bug, never a user's input
         if getattr(args, "debug", False):

@@ -15,7 +15,7 @@ import tomllib
 from pathlib import Path
 
 __all__ = ["MAX_DEPTH", "MAX_FILE_BYTES", "read_text", "read_toml", "toml_problems",
-           "tracking_inputs", "is_input"]
+           "tracking_inputs", "is_input", "inputs_within"]
 
 #: Deepest nesting of tables and arrays accepted (lvctl's formats need 4).
 MAX_DEPTH = 16
@@ -84,6 +84,17 @@ def is_input(path: str | os.PathLike) -> bool:
         return False
 
 
+def inputs_within(folder: str | os.PathLike) -> list[Path]:
+    """Files the running command read that lie inside ``folder``."""
+    if not _INPUTS:
+        return []
+    try:
+        root = Path(folder).resolve()
+    except OSError:
+        return []
+    return sorted(p for p in _INPUTS if root == p.parent or root in p.parents)
+
+
 def _is_fifo(p: Path) -> bool:
     import stat
 
@@ -99,6 +110,8 @@ def read_text(path: str | os.PathLike, *, what: str = "file") -> tuple[str | Non
     one problem, which does not repeat the path.
     """
     p = Path(path)
+    if "\0" in str(p):
+        return None, ["the file name contains a NUL character"]
     try:
         if p.is_dir():
             return None, [f"is a folder, not a {what}"]

@@ -9,7 +9,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from lvctl.core.toml import is_input
+from lvctl.core.toml import inputs_within, is_input
 from lvctl.errors import InputError
 
 __all__ = ["atomic_write", "atomic_write_dir", "atomic_outputs", "OutputSet"]
@@ -110,6 +110,12 @@ def atomic_write_dir(path: str | os.PathLike) -> Iterator[Path]:
     dest = Path(path)
     if dest.exists() and not dest.is_dir():
         raise InputError(f"{dest}: is a file; an output folder was expected")
+    inside = inputs_within(dest) if dest.is_dir() else []
+    if inside:
+        raise InputError(f"{dest}: holds inputs of this command ({inside[0].name}"
+                         f"{f' and {len(inside) - 1} more' if len(inside) > 1 else ''}); "
+                         "writing the outputs there could replace them (choose another "
+                         "output folder)")
     _make_parent(dest)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     os.chmod(tmp, 0o777 & ~_umask())

@@ -217,6 +217,14 @@ def write_linear_models(path: str | os.PathLike, models, *, format: str | None =
     """
     fmt = _model_format(path, format)
     em = exported_models(models, name=name, description=description, meta=meta)
+    for k in ("A", "B", "C", "D"):
+        m = np.asarray(getattr(em, k))
+        if not np.all(np.isfinite(m)):
+            i = tuple(int(x) for x in np.argwhere(~np.isfinite(m))[0])
+            raise InputError(f"the linear models: matrix {k} of slice {i[0]} (t = "
+                             f"{float(np.asarray(em.t_s)[i[0]]):g} s) has a non-finite entry "
+                             f"at {i[1:]}: the model is not exported (check the vehicle's "
+                             "modal data and the design)")
     bad = sorted(k for k in em.meta if not k.isidentifier() or k in _RESERVED)
     if bad:
         raise InputError(f"{path}: meta keys {bad} are not identifiers or clash with the "

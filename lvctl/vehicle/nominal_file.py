@@ -40,7 +40,8 @@ def _numbers(name: str, values: Sequence[float], source: str) -> list[float]:
 
 
 def nominal_toml(text: str, nominal: Mapping[str, Sequence[float]], *,
-                 comment: str, source: str = "vehicle file") -> tuple[str, Vehicle]:
+                 comment: str, source: str = "vehicle file",
+                 base: str | os.PathLike | None = None) -> tuple[str, Vehicle]:
     """Return ``text`` with its ``[nominal]`` table replaced (or added) and the vehicle.
 
     Parameters
@@ -55,6 +56,9 @@ def nominal_toml(text: str, nominal: Mapping[str, Sequence[float]], *,
         Provenance written on the table's header line (what produced it, when).
     source : str
         The file's name, for error messages.
+    base : path-like, optional
+        Folder that relative paths in the file (``structure.modes_csv``) are read from
+        (the vehicle file's folder).
 
     Returns
     -------
@@ -80,7 +84,7 @@ def nominal_toml(text: str, nominal: Mapping[str, Sequence[float]], *,
             table.add(key, _numbers(key, nominal[key], source))
     doc["nominal"] = table
     new_text = tomlkit.dumps(doc)
-    vehicle = vehicle_from_mapping(tomllib.loads(new_text), source=source)
+    vehicle = vehicle_from_mapping(tomllib.loads(new_text), source=source, base=base)
     return new_text, vehicle
 
 
@@ -123,7 +127,7 @@ def edit_nominal(path: str | os.PathLike, nominal: Mapping[str, Sequence[float]]
     if problems:
         raise VehicleError(problems, path=str(p))
     try:
-        return nominal_toml(text, nominal, comment=comment, source=str(p))
+        return nominal_toml(text, nominal, comment=comment, source=str(p), base=p.parent)
     except TOMLKitError as exc:
         raise VehicleError(f"cannot edit the file as TOML: {exc}", path=str(p)) from None
 
@@ -154,10 +158,13 @@ def check_nominal_target(path: str | os.PathLike, vehicle: Vehicle | None = None
     if not p.is_file():
         raise VehicleError("no such vehicle file to write the [nominal] table into "
                            "(a bundled vehicle is not edited: copy it first)", path=where)
+    if not p.stat().st_mode & 0o222:
+        raise VehicleError("is read-only (no write permission bit): it is not edited; "
+                           "make it writable to write its [nominal] table", path=where)
     data, problems = read_toml(p, what="vehicle file")  # syntax, nesting, size, encoding
     if problems:
         raise VehicleError(problems, path=where)
-    found = vehicle_from_mapping(data, source=where)
+    found = vehicle_from_mapping(data, source=where, base=p.parent)
     if vehicle is not None:
         check_same_vehicle(found, vehicle, source=where)
 

@@ -414,3 +414,7 @@ class Structure:
                          + (f" (given: {', '.join(given)})" if given else ""))
         if isinstance(self.modes_csv, str) and not self.modes_csv.strip():
             problems.add(f"{path}.modes_csv", "must name a CSV file", self.modes_csv)
+        if isinstance(self.modes, tuple) and self.modes and not any(
+                getattr(m, "kind", "bending") == "bending" for m in self.modes):
+            problems.add(f"{path}.modes", "no bending mode (every mode is axial): the "
+                         "pitch-plane model needs at least one bending mode")

@@ -129,3 +129,38 @@ def test_two_outputs_of_one_name_are_refused(tmp_path, capsys):
     rc, err = _run(["wind", "plot", w, "--out", png, "--shear-out", png], capsys)
     assert rc == 2 and f"{png}: asked for twice in one command" in err, err
     assert not png.exists()
+
+
+def test_an_output_folder_holding_the_inputs_is_refused(tmp_path, capsys):
+    winds = tmp_path / "winds"
+    winds.mkdir()
+    prof = "altitude_m,wind_m_s\n0,0\n5000,10\n20000,20\n"
+    (winds / "peaks.csv").write_text(prof)  # named like an output of lvctl loads
+    rc, err = _run(["loads", "saturn_v_class", "--sleeper-autopilot", "--winds", winds,
+                    "--t-start", "60", "--t-end", "62", "--out", winds], capsys)
+    assert rc == 2 and f"{winds}: holds inputs of this command (peaks.csv)" in err, err
+    assert (winds / "peaks.csv").read_text() == prof
+
+
+def test_nominal_into_a_read_only_file_is_refused(tmp_path, capsys):
+    v = tmp_path / "v.toml"
+    text = examples.path("saturn_v_class").read_text()
+    v.write_text(text)
+    v.chmod(0o444)
+    rc, err = _run(["optimise-pitch", v, "--n-intervals", "40", "--out", tmp_path / "p.csv",
+                    "--nominal-into", v], capsys)
+    assert rc == 2 and "is read-only" in err and "solver" not in err, err
+    assert v.read_text() == text and not (tmp_path / "p.csv").exists()
+
+
+def test_tabulated_modes_without_a_bending_mode_are_refused(tmp_path, capsys):
+    d = tomllib.loads(examples.path("saturn_v_class").read_text())
+    mode = {"name": "axial_1", "kind": "axial", "t_s": [0.0, 150.0], "freq_hz": [5.0, 6.0],
+            "generalized_mass_kg": [1e5, 1e5], "damping": [0.01, 0.01],
+            "x_m": [0.0, 96.0], "shape": [[1.0, 0.5], [1.0, 0.5]],
+            "slope_per_m": [[0.0, 0.0], [0.0, 0.0]]}
+    d["structure"] = {"modes": [mode]}
+    p = tmp_path / "v.toml"
+    p.write_text(tomli_w.dumps(d))
+    rc, err = _run(["check", p], capsys)
+    assert rc == 2 and f"{p}: structure.modes: no bending mode" in err, err
