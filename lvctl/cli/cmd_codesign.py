@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import argparse
 
+from lvctl.core.limits import SAMPLE_TIME_RANGE_S
+
 from lvctl.cli._types import SEED, count, real
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -65,7 +67,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--guidance-omega-rad-s", type=real(lo=0.0, lo_open=True),
                    help="drift-guidance bandwidth to record with the schedule (not searched; "
                         "lvctl stability checks the guidance loop)")
-    p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True), default=0.025,
+    p.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
+                                                       hi=SAMPLE_TIME_RANGE_S[1]), default=0.025,
                    help="control period T_c [s]")
     p.add_argument("--no-dispersions", action="store_true", help="nominal plant only")
     p.add_argument("--blend-gyro-m", type=real(),

@@ -15,6 +15,8 @@ Exit codes: 0 written, 2 bad input (via :mod:`lvctl.cli.main`).
 from __future__ import annotations
 
 import argparse
+
+from lvctl.core.limits import SAMPLE_TIME_RANGE_S
 import sys
 from pathlib import Path
 
@@ -88,7 +90,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                     help="first slice [s] (default: start of schedule and trajectory)")
     lp.add_argument("--t-end", type=real(),
                     help="last slice [s] (default: end of schedule and trajectory)")
-    lp.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
+    lp.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
+                                                       hi=SAMPLE_TIME_RANGE_S[1]),
                     help="control period T_c [s] (default: the filter file's, else 0.025)")
     lp.add_argument("--delay-s", type=real(lo=0.0, hi=MAX_DELAY_S), default=0.0,
                     help=f"computation delay [s] (at most {MAX_DELAY_S:g})")
@@ -105,7 +108,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "bilinear transform the sign-off uses (the file's prewarp_hz) and write one row of "
         "b0..bn, a0..an (a0 = 1) per section per channel.")
     fc.add_argument("filter", help="filter file (TOML, format lvctl-filter)")
-    fc.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
+    fc.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
+                                                       hi=SAMPLE_TIME_RANGE_S[1]),
                     help="control period T_c [s] (default: the filter file's, else 0.025)")
     fc.add_argument("--form", choices=("sections", "biquads"), default="sections",
                     help="one equation per filter section (default), or second-order "

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import argparse
 
+from lvctl.core.limits import SAMPLE_TIME_RANGE_S
+
 from lvctl.cli._types import SEED, count, real
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
@@ -42,7 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="time slices the filter is designed on")
     p.add_argument("--t-start", type=real(), help="first slice [s] (default: schedule start)")
     p.add_argument("--t-end", type=real(), help="last slice [s] (default: schedule end)")
-    p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True), default=0.025,
+    p.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
+                                                       hi=SAMPLE_TIME_RANGE_S[1]), default=0.025,
                    help="control period T_c [s]")
     p.add_argument("--accelerometer-filter-hz", type=real(lo=0.0), default=0.02,
                    help="low-pass corner on the accelerometer (0: none)")

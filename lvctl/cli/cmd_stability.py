@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import argparse
 
+from lvctl.core.limits import SAMPLE_TIME_RANGE_S
+
 from lvctl.cli._types import (
     MAX_DELAY_PERIODS,
     MAX_DELAY_S,
@@ -44,7 +46,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="number of time slices (default 50)")
     p.add_argument("--t-start", type=real(), help="first slice [s] (default: schedule start)")
     p.add_argument("--t-end", type=real(), help="last slice [s] (default: schedule end)")
-    p.add_argument("--sample-time-s", type=real(lo=0.0, lo_open=True),
+    p.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
+                                                       hi=SAMPLE_TIME_RANGE_S[1]),
                    help="control period T_c [s] (default: the filter file's, else 0.025)")
     p.add_argument("--delay-s", type=real(lo=0.0, hi=MAX_DELAY_S), default=0.0,
                    help=f"computation delay [s] (at most {MAX_DELAY_S:g} s and "

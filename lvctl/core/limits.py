@@ -6,7 +6,13 @@ import os
 
 from lvctl.errors import InputError
 
-__all__ = ["available_memory_bytes", "require_memory"]
+__all__ = ["available_memory_bytes", "require_memory", "SAMPLE_TIME_RANGE_S"]
+
+#: Control periods accepted (filter files and ``--sample-time-s``), s: flight computers
+#: run their control loops at 10 Hz to a few kHz (the bundled designs at 40 Hz); 1e-4 s
+#: is 10 kHz, 0.5 s is 2 Hz (slower, a rigid-body loop at 0.1 to 0.3 Hz is closed with
+#: too little phase left).
+SAMPLE_TIME_RANGE_S = (1.0e-4, 0.5)
 
 
 def available_memory_bytes() -> int | None:

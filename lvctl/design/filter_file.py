@@ -48,6 +48,7 @@ import control
 import numpy as np
 
 from lvctl.core.toml import read_toml
+from lvctl.core.limits import SAMPLE_TIME_RANGE_S
 from lvctl.errors import InputError
 from lvctl.filters import prototypes as _p
 from lvctl.design.schedule_targets import ScheduleTargets
@@ -283,10 +284,6 @@ def _num(d, key, where, *, positive=True):
     return float(v)
 
 
-#: Control periods accepted in a filter file, s: flight computers run their control loops
-#: at 10 Hz to a few kHz (the bundled designs at 40 Hz); 1e-4 s is 10 kHz, 0.5 s is 2 Hz
-#: (slower, a rigid-body loop at 0.1 to 0.3 Hz is closed with too little phase left).
-SAMPLE_TIME_RANGE_S = (1.0e-4, 0.5)
 #: Largest ``[design] blend_error`` (fraction of the blend weights), as ``--blend-error``
 #: of ``lvctl stability`` and ``lvctl codesign``: an error of 90 % of a weight is no
 #: longer a tolerance of the table but a different blend.
