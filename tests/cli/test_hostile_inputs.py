@@ -164,3 +164,29 @@ def test_tabulated_modes_without_a_bending_mode_are_refused(tmp_path, capsys):
     p.write_text(tomli_w.dumps(d))
     rc, err = _run(["check", p], capsys)
     assert rc == 2 and f"{p}: structure.modes: no bending mode" in err, err
+
+
+@pytest.mark.parametrize("sig, code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_a_signal_while_lvctl_starts_ends_quietly(tmp_path, sig, code):
+    """Ctrl-C just after Enter (while the package imports) ends with 130 / 143 and no
+    traceback: the console entry (lvctl_launch) handles signals before importing lvctl."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    exe = Path(sys.executable).with_name("lvctl")
+    if not exe.exists():
+        pytest.skip("the lvctl console script is not installed beside this Python")
+    for delay in (0.2, 0.4):
+        proc = subprocess.Popen([str(exe), "check", "saturn_v_class"], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True,
+                                env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+        time.sleep(delay)
+        if proc.poll() is not None:  # finished before the signal: nothing to test
+            proc.communicate()
+            continue
+        proc.send_signal(getattr(signal, sig))
+        _, err = proc.communicate(timeout=60)
+        assert proc.returncode == code, (delay, proc.returncode, err)
+        assert "Traceback" not in err, err
