@@ -35,6 +35,15 @@ def run(args: argparse.Namespace) -> int:
 
     from lvctl.cli._demo import run_demo
 
+    if args.feed:  # the inputs are checked before the work, not after the pitch program
+        from lvctl.pogo.config import load_feed
+
+        load_feed(args.feed)
+    if args.trajectory:
+        from lvctl.models import read_trajectory
+
+        read_trajectory(args.trajectory)
+
     results = run_demo(args.out, vehicle=args.vehicle, fast=args.fast, feed=args.feed,
                        trajectory=args.trajectory)
     failed = [r for r in results if not r.ok]

@@ -213,7 +213,12 @@ def run(args: argparse.Namespace) -> int:
         filters = ffile.filter_set()
         vehicle = ffile.flown_on(vehicle)  # the design's rate-gyro blend, if any
     mean = _design_mean(args)
-    ens = _winds(args, mean)
+    try:
+        ens = _winds(args, mean)
+    except InputError as exc:
+        if mean is None:
+            raise
+        raise InputError(f"{mean[2]}: {exc}") from None
     t_nom = np.asarray(traj.t_s, dtype=float)
     start = None
     if traj.q_Pa is not None:

@@ -59,6 +59,8 @@ def build_parser() -> argparse.ArgumentParser:
 def _os_message(exc: OSError) -> str:
     what = exc.strerror or type(exc).__name__
     paths = [str(p) for p in (exc.filename, getattr(exc, "filename2", None)) if p]
+    if len(paths) == 2 and ".part" in Path(paths[0]).name and Path(paths[0]).name.startswith("."):
+        paths = paths[1:]  # a rename of lvctl's temporary file: name the destination only
     return f"{' -> '.join(paths)}: {what}" if paths else f"operating-system error: {exc}"
 
 

@@ -190,3 +190,25 @@ def test_a_signal_while_lvctl_starts_ends_quietly(tmp_path, sig, code):
         _, err = proc.communicate(timeout=60)
         assert proc.returncode == code, (delay, proc.returncode, err)
         assert "Traceback" not in err, err
+
+
+def test_demo_checks_its_input_files_before_the_work(tmp_path, capsys):
+    feed = tmp_path / "feed.toml"
+    feed.write_text(examples.path("saturn_v_class").read_text())  # a vehicle, not a feed
+    rc, err = _run(["demo", "--fast", "--feed", feed, "--out", tmp_path / "d"], capsys)
+    assert rc == 2 and str(feed) in err and not (tmp_path / "d").exists(), err
+
+
+def test_a_mean_wind_that_does_not_cover_the_flight_names_the_option(tmp_path, capsys):
+    w = tmp_path / "short.csv"
+    w.write_text("altitude_m,wind_m_s\n0,1\n50,2\n100,3\n")
+    rc, err = _run(["loads", "saturn_v_class", "--sleeper-autopilot", "--winds", "2",
+                    "--mean-wind", w, "--out", tmp_path / "o"], capsys)
+    assert rc == 2 and f"--mean-wind {w}:" in err, err
+
+
+def test_a_failed_rename_names_the_destination_not_the_temporary_file():
+    from lvctl.cli.main import _os_message
+
+    exc = OSError(1, "Operation not permitted", "/d/.v.toml.ab12.part.toml", None, "v.toml")
+    assert _os_message(exc) == "v.toml: Operation not permitted"

@@ -157,6 +157,8 @@ FUNCTION_LEVEL_IMPORTS = {
     "lvctl/cli/cmd_codesign.py:lvctl.design.options":
         _HELP + "design.options, signoff.requirements, signoff.dispersions",
     "lvctl/cli/cmd_codesign.py:lvctl.io": _PENDING + "io.atomic, already loaded by --help",
+    "lvctl/cli/cmd_demo.py:lvctl.pogo.config": _HELP + "the feed-file reader (checked first)",
+    "lvctl/cli/cmd_demo.py:lvctl.models": _HELP + "casadi and scipy (trajectory reader)",
     "lvctl/cli/cmd_demo.py:lvctl.cli._demo":
         _HELP + "the demo's 12 modules; tests/cli/test_demo.py patches lvctl.cli._demo.run_demo, "
         "which this import reads at call time",
