@@ -92,16 +92,6 @@ def time_window(args, t_first: float, t_last: float, *, start: float | None = No
     return float(t0), float(t1)
 
 
-def trajectory_fits(vehicle, traj, path) -> None:
-    """The trajectory ``path`` lies within the vehicle's powered flight."""
-    t_end = max(float(st.t_burnout_s) for st in vehicle.stages)
-    t = [float(x) for x in traj.t_s]
-    if t[0] < -1e-9 or t[-1] > t_end + 1e-6 * max(1.0, t_end):
-        raise InputError(f"{path}: the trajectory runs {t[0]:g}-{t[-1]:g} s, beyond the "
-                         f"powered flight of {vehicle.name}, 0-{t_end:g} s (the last "
-                         "burnout)")
-
-
 def output_folder(path, option: str) -> None:
     """Before any work: ``path`` (an output folder) is not an existing file."""
     from pathlib import Path

@@ -20,7 +20,7 @@ from lvctl.core.limits import SAMPLE_TIME_RANGE_S
 import sys
 from pathlib import Path
 
-from lvctl.cli._types import MAX_DELAY_S, count, real, trajectory_fits
+from lvctl.cli._types import MAX_DELAY_S, count, real
 from lvctl.errors import InputError
 from lvctl.io import atomic_outputs
 
@@ -129,11 +129,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _trajectory(args, vehicle):
-    from lvctl.models import read_trajectory
+    from lvctl.models import read_trajectory, require_powered_flight
 
     if args.trajectory:
         traj = read_trajectory(args.trajectory)
-        trajectory_fits(vehicle, traj, args.trajectory)
+        require_powered_flight(vehicle, traj, args.trajectory)
         return traj
     if vehicle.nominal is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give "

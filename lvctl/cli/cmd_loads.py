@@ -36,7 +36,6 @@ from lvctl.cli._types import (
     output_folder,
     real,
     time_window,
-    trajectory_fits,
 )
 import dataclasses
 import sys
@@ -178,10 +177,10 @@ def run(args: argparse.Namespace) -> int:
     output_folder(args.out, "--out")
     vehicle = load_vehicle(args.vehicle)
     if args.trajectory is not None:
-        from lvctl.models import read_trajectory
+        from lvctl.models import read_trajectory, require_powered_flight
 
         traj = read_trajectory(args.trajectory)
-        trajectory_fits(vehicle, traj, args.trajectory)
+        require_powered_flight(vehicle, traj, args.trajectory)
         if traj.q_Pa is None and args.t_start is None:
             raise InputError(f"{args.trajectory}: no q_Pa column to start the window at 10 % "
                              "of maximum q: add it or give --t-start")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from lvctl.cli._types import count, real, time_window, trajectory_fits
+from lvctl.cli._types import count, real, time_window
 from pathlib import Path
 
 import numpy as np
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     """Design the schedule; return the exit code."""
     from lvctl.autopilot import design_schedule, rigid_coefficients
     from lvctl.errors import InputError
-    from lvctl.models import read_trajectory
+    from lvctl.models import read_trajectory, require_powered_flight
     from lvctl.io import atomic_outputs
     from lvctl.plot.autopilot import plot_schedule
     from lvctl.vehicle import load_vehicle
@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
     if traj is None:
         raise InputError(f"vehicle {vehicle.name!r} has no nominal trajectory: give --trajectory")
     if args.trajectory:
-        trajectory_fits(vehicle, traj, args.trajectory)
+        require_powered_flight(vehicle, traj, args.trajectory)
     t_tab = np.asarray(traj.t_s, dtype=float)
     t_last = min(float(t_tab[-1]), vehicle.controlled_end_s)
     t0, t1 = time_window(args, float(t_tab[0]), t_last,

@@ -18,7 +18,6 @@ from lvctl.cli._types import (
     output_folder,
     real,
     time_window,
-    trajectory_fits,
 )
 import sys
 
@@ -125,10 +124,10 @@ def run(args: argparse.Namespace) -> int:
               f"{zs:g} in every tank; signing off with the vehicle's (pass --slosh-damping "
               f"{zs:g} for the tanks the design needs)", file=sys.stderr)
     if args.trajectory:
-        from lvctl.models import read_trajectory
+        from lvctl.models import read_trajectory, require_powered_flight
 
         traj = read_trajectory(args.trajectory)
-        trajectory_fits(vehicle, traj, args.trajectory)
+        require_powered_flight(vehicle, traj, args.trajectory)
     else:
         traj = vehicle.nominal
     if traj is None:

@@ -20,7 +20,7 @@ from lvctl.vehicle import NominalTrajectory
 from lvctl.vehicle.mission import ALTITUDE_RANGE_M
 
 __all__ = ["FlightConditions", "flight_conditions", "TrajectoryTable", "read_trajectory",
-           "with_trajectory", "read_design_wind"]
+           "with_trajectory", "read_design_wind", "require_powered_flight"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,6 +164,30 @@ def read_trajectory(path) -> TrajectoryTable:
     )
 
 
+def require_powered_flight(vehicle, traj, where) -> None:
+    """Raise unless the trajectory ``traj`` lies within the vehicle's powered flight.
+
+    Parameters
+    ----------
+    vehicle : lvctl.vehicle.Vehicle
+    traj : object
+        With an array ``t_s`` (e.g. :func:`read_trajectory` of a pitch-program CSV).
+    where : str
+        The trajectory's file, for the message.
+
+    Raises
+    ------
+    InputError
+        The trajectory starts before lift-off or ends after the last burnout.
+    """
+    t_end = max(float(st.t_burnout_s) for st in vehicle.stages)
+    t = [float(x) for x in traj.t_s]
+    if t[0] < -1e-9 or t[-1] > t_end + 1e-6 * max(1.0, t_end):
+        raise InputError(f"{where}: the trajectory runs {t[0]:g}-{t[-1]:g} s, beyond the "
+                         f"powered flight of {vehicle.name}, 0-{t_end:g} s (the last "
+                         "burnout)")
+
+
 def read_design_wind(path):
     """The design mean wind a pitch-program CSV was optimised for, or ``None``.
 
@@ -223,12 +247,8 @@ def with_trajectory(vehicle, traj):
     InputError
         The trajectory runs outside the vehicle's powered flight (naming its file).
     """
-    where = getattr(traj, "path", "") or "trajectory"
+    require_powered_flight(vehicle, traj, getattr(traj, "path", "") or "trajectory")
     t = np.asarray(traj.t_s, dtype=float)
-    t_end = max(float(st.t_burnout_s) for st in vehicle.stages)
-    if t[0] < -1e-9 or t[-1] > t_end + 1e-6 * max(1.0, t_end):
-        raise InputError(f"{where}: the trajectory runs {t[0]:g}-{t[-1]:g} s, beyond the "
-                         f"powered flight of {vehicle.name}, 0-{t_end:g} s (the last burnout)")
     fc = flight_conditions(vehicle, traj, t)
     gamma = getattr(traj, "gamma_rad", None)
     if gamma is None:
