@@ -37,6 +37,9 @@ BENCHMARKS = [
      "states (lvctl.flight.monte_carlo on 2 workers); first run from an empty kernel cache",
      "loop over scipy's `solve_ivp` per control period; lvctl's single-flight `fly` (1e-9)",
      "< 60 s on 2 cores"),
+    ("codesign.py", "co-design of atlas_v_401_class (40 slices x 3 dispersions, the "
+     "defaults cut to 6 generations) on every core", "the same search in one process "
+     "(`workers=1`), the same design to the bit", "the default search < 10 min on 2 cores"),
     ("three_axes.py", "three-axis sign-off of saturn_v_class at 50 slices with the multi-loop "
      "check; multi-loop disk margins (D-scaled mu) at 50 slices x 600 frequencies; first "
      "runs of `schedule --axes all` and `stability --axis all`", "scipy Nelder-Mead over "

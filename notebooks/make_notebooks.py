@@ -290,6 +290,29 @@ NOTEBOOKS = {
                  "ax.plot(ts, ml.single_disk_margin['roll'], '^:', label='roll loop alone, every engine')\n"
                  "ax.set_xlabel('flight time (s)'); ax.set_ylabel('balanced disk margin')\n"
                  "ax.legend(loc='lower left', fontsize=8); ax.grid(True)"),
+        ("md", "The three axes flown (`lvctl fly --axes all`): the nonlinear pitch flight along "
+               "the vehicle's `[nominal]`, the yaw plane and the roll axis beside it, the three "
+               "commands through the engine mixing. A 5 m/s crosswind gust of 1 s at 30 s and a "
+               "roll torque of 1e5 N m from 20 s: yaw attitude, sideslip and lateral drift, and "
+               "the roll angle the roll law holds."),
+        ("code", "from lvctl.flight import RunSet, flight_plan, fly, pitch_plan_from_nominal\n"
+                 "plan3 = flight_plan(v, pitch_plan_from_nominal(v), sched, filter=ff, t_end_s=60.0,\n"
+                 "                    axes='all')\n"
+                 "gust = np.where((plan3.t_s >= 30.0) & (plan3.t_s < 31.0), 5.0, 0.0)[:, None]  # along +y\n"
+                 "res3 = fly(plan3, RunSet(n=1, crosswind_gust_m_s=gust, roll_torque_Nm=1e5,\n"
+                 "                         roll_torque_from_s=20.0), record_every_s=0.1)\n"
+                 "pk = {k: float(x[0]) for k, x in res3.peaks.items()}\n"
+                 "print(f\"yaw gimbal {np.degrees(pk['beta_yaw_rad']):.3f} deg, sideslip \"\n"
+                 "      f\"{np.degrees(pk['alpha_y_rad']):.3f} deg, roll {np.degrees(pk['phi_rad']):.2f} deg\")\n"
+                 "o = res3.outputs\n"
+                 "fig, axs = plt.subplots(3, 1, figsize=(7, 6), sharex=True)\n"
+                 "axs[0].plot(res3.t_s, np.degrees(o['psi_rad'][:, 0]), label='yaw attitude')\n"
+                 "axs[0].plot(res3.t_s, np.degrees(o['beta_yaw'][:, 0]), label='yaw gimbal')\n"
+                 "axs[0].set_ylabel('deg'); axs[0].legend(fontsize=8)\n"
+                 "axs[1].plot(res3.t_s, o['y_m'][:, 0]); axs[1].set_ylabel('lateral drift (m)')\n"
+                 "axs[2].plot(res3.t_s, np.degrees(o['phi_rad'][:, 0])); axs[2].set_ylabel('roll (deg)')\n"
+                 "axs[2].set_xlabel('flight time (s)')\n"
+                 "for a in axs: a.grid(True)"),
     ],
 }
 

@@ -61,6 +61,14 @@ STUDIES = [
      "paper number: the yaw plane against the pitch plane (closed form), the roll axis and "
      "its gains, the engine mixing and an engine out, the sign-off of the three axes and "
      "the multi-loop disk margins"),
+    ("sleeper_missing_numbers", "Sleeper (1966)", "p. 21 rigid loop 0.12 Hz / 0.35 with his "
+     "gains and filter; appendix B generalized mass 108,200 - 416 t slug; p. 17 coupled slosh "
+     "'near 0.4 cps' (issue 20 item 3: causes and sizes)"),
+    ("baron_missing_numbers", "Baron (1961)", "Fig. 3 text theta-control frozen/varying ~20 %; "
+     "Fig. 5 x = 0.3 trend with T/W at his frequency ratios 3 and 7 (issue 20 item 3: causes)"),
+    ("hopkins_missing_numbers", "Hopkins & Davis (1972)", "S5 0.27 % damped by control "
+     "coupling; 21 % interaction at structural gain x4; 20 % in the S7/F1 transition (issue "
+     "20 item 3: why not reproducible)"),
 ]
 
 

@@ -345,10 +345,10 @@ class GainSchedule:
                 for c in ("a0_roll", "a1_roll_s") if axis == "roll" else ():
                     bad = np.flatnonzero(np.asarray(tab[c]) <= 0)
                     if bad.size:
-                        raise InputError(f"{tab._where(int(bad[0]))}: column {c!r} = "
-                                         f"{float(tab[c][bad[0]])!r} must be > 0 (the roll law "
-                                         "beta_roll = -(a0_roll phi + a1_roll_s p) needs "
-                                         "positive gains: zero leaves roll uncontrolled)")
+                        raise InputError(tab.rows_message(
+                            bad, lambda r, c=c: f"column {c!r} = {float(tab[c][r])!r} must be "
+                            "> 0 (the roll law beta_roll = -(a0_roll phi + a1_roll_s p) needs "
+                            "positive gains: zero leaves roll uncontrolled)"))
         return cls(**kw, law=law, accelerometer_station_m=st, fit=tab.meta.get("fit", "none"),
                    axes=axes)
 

@@ -33,7 +33,7 @@ def count(lo: int = 1, hi: int = 10_000):
 
 
 def real(*, lo: float | None = None, hi: float | None = None, lo_open: bool = False,
-         allow_inf: bool = False):
+         hi_open: bool = False, allow_inf: bool = False):
     """A finite float (``inf`` only with ``allow_inf``), optionally bounded."""
     def parse(text: str) -> float:
         try:  # ASCII decimal notation, as in a CSV cell (float() also takes 1_0, NBSP)
@@ -46,8 +46,8 @@ def real(*, lo: float | None = None, hi: float | None = None, lo_open: bool = Fa
             raise argparse.ArgumentTypeError(f"{text} is not a finite number")
         if lo is not None and (v < lo or (lo_open and v == lo)):
             raise argparse.ArgumentTypeError(f"{text} must be {'>' if lo_open else '>='} {lo:g}")
-        if hi is not None and v > hi:
-            raise argparse.ArgumentTypeError(f"{text} must be <= {hi:g}")
+        if hi is not None and (v > hi or (hi_open and v == hi)):
+            raise argparse.ArgumentTypeError(f"{text} must be {'<' if hi_open else '<='} {hi:g}")
         return v
 
     parse.__name__ = "number"

@@ -29,7 +29,26 @@ __all__: list[str] = []
 
 
 
+#: The ``wind synth`` options of each method (any other given is refused by name) and
+#: their defaults.
+_SYNTH_OPTIONS = {"envelope": ("percentile", "gust"),
+                  "mori": ("percentile", "azimuth_deg", "ensemble", "side"),
+                  "reversal": ("wavelength_m", "max_m_s")}
+_SYNTH_DEFAULTS = {"percentile": 95.0, "azimuth_deg": 90.0, "side": "high",
+                   "wavelength_m": 3048.0, "max_m_s": 30.48}
+
+
 def _synth(args) -> int:
+    given = [k for k in ("percentile", "gust", "azimuth_deg", "ensemble", "side",
+                         "wavelength_m", "max_m_s") if getattr(args, k) not in (None, False)]
+    unused = [k for k in given if k not in _SYNTH_OPTIONS[args.method]]
+    if unused:
+        own = ", ".join("--" + k.replace("_", "-") for k in _SYNTH_OPTIONS[args.method])
+        raise InputError(f"--{unused[0].replace('_', '-')}: not an option of --method "
+                         f"{args.method} (its options: {own})")
+    for k, v in _SYNTH_DEFAULTS.items():
+        if getattr(args, k) is None:
+            setattr(args, k, v)
     hp = args.peak_km * 1000.0
     if args.method == "envelope":
         prof = envelope_profile(hp, percentile=args.percentile, gust=args.gust, step_m=args.step_m)
@@ -92,6 +111,10 @@ def _ensemble(args) -> int:
         raise InputError(f"--n must be >= 1, got {args.n}")
     output_folder(args.out, "--out")
     n_alt = (args.top_km - args.bottom_km) * 1000.0 / args.step_m + 1
+    if args.top_km > args.bottom_km and n_alt < 2:
+        raise InputError(f"--step-m {args.step_m:g}: longer than the band --bottom-km "
+                         f"{args.bottom_km:g} to --top-km {args.top_km:g}; an ensemble needs "
+                         "at least 2 altitudes")
     # the ensemble, its FFT work arrays and the CSV text: about 6 doubles a point
     require_memory(6 * 8.0 * args.n * max(n_alt, 1.0),
                    f"--n {args.n} profiles x {n_alt:.0f} altitudes (--bottom-km "

@@ -44,7 +44,25 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _structural_problems(vehicle) -> list[str]:
-    """Check that the beam's running mass reconciles with the mass table and has modes."""
+    """Check that the beam's running mass reconciles with the mass table and has modes.
+
+    The yaw plane too, when the file gives yaw-plane data (``yaw_inertia_kg_m2`` or
+    ``[structure_yaw]``): its beam must reconcile with the yaw inertia, as the pitch
+    plane's with the pitch inertia, or every yaw-plane analysis would refuse the file.
+    """
+    out = _plane_problems(vehicle, "structure", "inertia")
+    if vehicle.structure_yaw is not None or any(
+            st.mass.yaw_inertia_kg_m2 is not None for st in vehicle.stages):
+        from lvctl.models.axes import yaw_plane
+
+        key = "structure_yaw" if vehicle.structure_yaw is not None else "structure"
+        out += _plane_problems(yaw_plane(vehicle), key, "yaw_inertia_kg_m2", yaw=True)
+    return out
+
+
+def _plane_problems(vehicle, key: str, inertia: str, yaw: bool = False) -> list[str]:
+    import re
+
     from lvctl.errors import LvctlError
     from lvctl.models.slices import structural_modes_at
 
@@ -55,14 +73,16 @@ def _structural_problems(vehicle) -> list[str]:
     t = [bm.t_s for bm in st.beam.mass]
     span = (f"the beam's mass snapshots span {t[0]:g}-{t[-1]:g} s, the flight "
             f"0-{vehicle.t_end_s:g} s")
+    plane = (f"; the yaw plane: {key}.beam with stages[*].mass.{inertia}" if yaw else "")
     for bm in st.beam.mass:
-        where = f"structure.beam.mass at t = {bm.t_s} s"
+        where = f"{key}.beam.mass at t = {bm.t_s} s"
         try:
             modes = structural_modes_at(vehicle, bm.t_s)
         except LvctlError as exc:
-            msg = str(exc).removeprefix(where).lstrip(" :")
-            out.append(f"{where} ({span}): {msg}")
+            msg = re.sub(r"^\S+( \(or structure\))?\.beam\.mass at t = \S+ s:?\s*", "",
+                         str(exc))
+            out.append(f"{where} ({span}{plane}): {msg}")
             continue
         if modes.freq_hz.size and not modes.freq_hz[0] > 0:
-            out.append(f"structure.beam at t = {bm.t_s} s: first mode {modes.freq_hz[0]} Hz")
+            out.append(f"{key}.beam at t = {bm.t_s} s: first mode {modes.freq_hz[0]} Hz")
     return out

@@ -65,8 +65,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--schedule-slices", type=count(2, 100_000), default=150,
                    help="slices of the gain schedule written")
     p.add_argument("--guidance-omega-rad-s", type=real(lo=0.0, lo_open=True),
-                   help="drift-guidance bandwidth to record with the schedule (not searched; "
-                        "lvctl stability checks the guidance loop)")
+                   help="drift-guidance bandwidth to record with the schedule (default: a "
+                        "seventh of the lowest omega_c after max q, halved up to three times "
+                        "until the multirate guidance check passes); given or derived, it is "
+                        "checked and the verdict counts in 'meets'")
     p.add_argument("--sample-time-s", type=real(lo=SAMPLE_TIME_RANGE_S[0],
                                                        hi=SAMPLE_TIME_RANGE_S[1]), default=0.025,
                    help="control period T_c [s]")
@@ -77,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--blend-error", type=real(lo=0.0, hi=0.9), default=0.1,
                    help="with --blend-gyro-m: also design for the blend weights off by "
                         "-/+ this fraction, on every dispersion (default 0.1; 0: none)")
-    p.add_argument("--slosh-damping", type=real(lo=0.0, lo_open=True, hi=1.0),
+    p.add_argument("--slosh-damping", type=real(lo=0.0, lo_open=True, hi=1.0, hi_open=True),
                    help="design for this slosh damping ratio in every tank (a requirement on "
                         "the baffles; recorded in the file's [design]); default: the vehicle's")
     p.add_argument("--start", help="filter file written by lvctl codesign (same template) whose "
@@ -91,6 +93,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=SEED, default=0,
                    help="seed of the search (same seed, same design)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--workers", type=_workers, default=-1,
+                   help="processes scoring each generation (default: every core; 1: in this "
+                        "process); the same design for any count")
     p.add_argument("--time-budget-s", type=real(lo=0.0, lo_open=True),
                    help="stop the search after this wall time and write the best design so "
                         "far (Ctrl-C and SIGTERM also write it); continue with --start OUT")
@@ -99,6 +104,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 _TEMPLATES = ("allpass", "saturn", "gain")
+
+
+def _workers(text: str) -> int:
+    """``-1`` (every core) or a count from 1 to 1024."""
+    if text.strip() == "-1":
+        return -1
+    return count(1, 1024)(text)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -115,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
                              popsize=args.popsize, seed=args.seed,
                              polish_evaluations=args.polish, design_slices=args.design_slices,
                              refine_rounds=args.rounds, progress=not args.quiet,
-                             time_budget_s=args.time_budget_s)
+                             time_budget_s=args.time_budget_s, workers=args.workers)
     job = CodesignJob(template=args.template, knots_t_s=tuple(args.knots) if args.knots else None,
                       omega_bounds_rad_s=tuple(args.omega_bounds),
                       zeta_bounds=tuple(args.zeta_bounds), zeta_per_knot=args.zeta_per_knot,

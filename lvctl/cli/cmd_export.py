@@ -20,7 +20,7 @@ from lvctl.core.limits import SAMPLE_TIME_RANGE_S
 import sys
 from pathlib import Path
 
-from lvctl.cli._types import MAX_DELAY_S, count, real
+from lvctl.cli._types import MAX_DELAY_PERIODS, MAX_DELAY_S, count, delay_fits, real
 from lvctl.errors import InputError
 from lvctl.io import atomic_outputs
 from lvctl.vehicle.schema import MAX_MODES
@@ -95,7 +95,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                                                        hi=SAMPLE_TIME_RANGE_S[1]),
                     help="control period T_c [s] (default: the filter file's, else 0.025)")
     lp.add_argument("--delay-s", type=real(lo=0.0, hi=MAX_DELAY_S), default=0.0,
-                    help=f"computation delay [s] (at most {MAX_DELAY_S:g})")
+                    help=f"computation delay [s] (at most {MAX_DELAY_S:g} s and "
+                         f"{MAX_DELAY_PERIODS} control periods)")
     lp.add_argument("--modes", type=count(0, MAX_MODES),
                     help=f"bending modes kept, 0 to {MAX_MODES} (default: the vehicle's)")
     lp.add_argument("--no-slosh", action="store_true", help="leave out the slosh masses")
@@ -194,6 +195,10 @@ def _loops(args) -> int:
     vehicle = load_vehicle(args.vehicle)
     sched = GainSchedule.from_csv(args.schedule)
     ff = read_filter(args.filter) if args.filter else None
+    T = args.sample_time_s if args.sample_time_s is not None else (
+        ff.sample_time_s if ff and ff.sample_time_s else 0.025)
+    delay_fits(args.delay_s, T, "--sample-time-s" if args.sample_time_s is not None else
+               f"the filter file {args.filter}" if ff and ff.sample_time_s else "the default")
     traj = _trajectory(args, vehicle)
     t = _slice_times(args, traj, sched)
     sched.require_covers(float(t[0]), float(t[-1]), args.schedule)

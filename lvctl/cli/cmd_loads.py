@@ -54,6 +54,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lvctl.core.limits import require_memory
 from lvctl.env.wind.profile import MAX_WIND_M_S
 from lvctl.errors import InputError
 from lvctl.vehicle.schema import MAX_MODES
@@ -98,12 +99,12 @@ def register(subparsers) -> None:
     p.add_argument("--filter", type=Path,
                    help="filter file (lvctl-filter TOML, e.g. from lvctl codesign) flown "
                         "with the schedule")
-    p.add_argument("--seed", type=SEED, default=1, help="seed of generated profiles")
-    p.add_argument("--sigma-m-s", type=real(lo=0.0, hi=MAX_WIND_M_S), default=6.0,
+    p.add_argument("--seed", type=SEED, help="seed of generated profiles (default 1)")
+    p.add_argument("--sigma-m-s", type=real(lo=0.0, hi=MAX_WIND_M_S),
                    help="generated profiles: sigma (m/s, at most the strongest credible "
-                        f"wind, {MAX_WIND_M_S:g})")
-    p.add_argument("--length-m",
-                   type=real(lo=0.0, lo_open=True), default=1500.0, help="generated profiles: L")
+                        f"wind, {MAX_WIND_M_S:g}; default 6)")
+    p.add_argument("--length-m", type=real(lo=0.0, lo_open=True),
+                   help="generated profiles: L (m, default 1500)")
     p.add_argument("--t-start", type=real(),
                    help="start time, s (default: when q first reaches 10 %% of max q)")
     p.add_argument("--t-end", type=real(), help="end time, s (default trajectory end)")
@@ -147,6 +148,14 @@ def _directions(text: str) -> list[float]:
     return out
 
 
+def _require_memory(n_prof: int, n: int, args, t0: float, t1: float) -> None:
+    """Refuse a run whose winds at every step would not fit in memory (before allocating)."""
+    # the wind angle of attack of every profile at every step, and its working copy
+    require_memory(2 * 8.0 * n_prof * (n + 1), f"--winds {args.winds} ({n_prof} profiles) x "
+                   f"{n + 1} steps (--dt {args.dt:g} s over --t-start {t0:g} to --t-end "
+                   f"{t1:g} s)")
+
+
 def _design_mean(args):
     """The design mean wind ``(altitude_m, wind_m_s, label)`` or ``None`` (calm air)."""
     from lvctl.env.wind.measured import read_profile
@@ -182,6 +191,9 @@ def _winds(args, mean):
         if not 1 <= n <= 100_000:
             raise InputError(f"--winds {spec}: need 1 to 100000 generated profiles")
         base = example_ensemble()  # its altitude grid only (0 to 30 km)
+        # the ensemble and its FFT work arrays: about 6 doubles a point (wind ensemble's)
+        require_memory(6 * 8.0 * n * base.altitude_m.size,
+                       f"--winds {n} generated profiles x {base.altitude_m.size} altitudes")
         mean_profile = None if mean is None else WindProfile(
             altitude_m=np.asarray(mean[0]), wind_m_s=np.asarray(mean[1]), label="design mean")
         return generate_ensemble(
@@ -302,6 +314,17 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("give the gain schedule to fly (--schedule CSV, written by lvctl "
                          "schedule or lvctl codesign) or --sleeper-autopilot (Sleeper's "
                          "Saturn V autopilot), not both and not neither")
+    given = [f for f, v in (("--seed", args.seed), ("--sigma-m-s", args.sigma_m_s),
+                            ("--length-m", args.length_m)) if v is not None]
+    if given and not str(args.winds).isdigit():
+        raise InputError(f"{', '.join(given)}: options of generated profiles (--winds N); "
+                         f"--winds {args.winds} reads a folder of profiles")
+    for k, v in (("seed", 1), ("sigma_m_s", 6.0), ("length_m", 1500.0)):
+        if getattr(args, k) is None:
+            setattr(args, k, v)
+    if args.no_lag and not args.sleeper_autopilot:
+        raise InputError("--no-lag leaves out Sleeper's lag filter: it goes with "
+                         "--sleeper-autopilot (a --schedule flies the --filter given, or none)")
     if args.schedule is not None:
         if not args.schedule.is_file():
             raise InputError(f"--schedule {args.schedule}: no such file")
@@ -320,13 +343,6 @@ def run(args: argparse.Namespace) -> int:
         ffile = read_filter(args.filter)
         filters = ffile.filter_set()
         vehicle = ffile.flown_on(vehicle)  # the design's rate-gyro blend, if any
-    mean = _design_mean(args)
-    try:
-        ens = _winds(args, mean)
-    except InputError as exc:
-        if mean is None:
-            raise
-        raise InputError(f"{mean[2]}: {exc}") from None
     t_nom = np.asarray(traj.t_s, dtype=float)
     start = None
     if traj.q_Pa is not None:
@@ -341,6 +357,16 @@ def run(args: argparse.Namespace) -> int:
     if n < 1 or n > 10_000_000:
         raise InputError(f"--dt {args.dt:g} s over --t-start {t0:g} to --t-end {t1:g} s gives "
                          f"{n} steps (need 1 to 10000000)")
+    mean = _design_mean(args)
+    if str(args.winds).isdigit() and 1 <= int(str(args.winds)) <= 100_000:  # before
+        _require_memory(int(str(args.winds)), n, args, t0, t1)          # generating them
+    try:
+        ens = _winds(args, mean)
+    except InputError as exc:
+        if mean is None:
+            raise
+        raise InputError(f"{mean[2]}: {exc}") from None
+    _require_memory(int(np.atleast_2d(np.asarray(ens.wind_m_s)).shape[0]), n, args, t0, t1)
     if args.ramp_s is None:
         args.ramp_s = _RAMP_S
     elif args.ramp_s >= n * args.dt:

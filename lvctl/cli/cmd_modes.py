@@ -23,6 +23,13 @@ from lvctl.vehicle.schema import MAX_MODES
 
 __all__ = ["register", "run"]
 
+#: Most flight times (each a finite-element eigen-solve) and stations asked for, and most
+#: rows (modes x times x stations) written: a table far beyond any finite-element model's
+#: output is a typing slip, refused before the work.
+MAX_TIMES = 1000
+MAX_STATIONS = 10_000
+MAX_ROWS = 2_000_000
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``modes`` sub-command."""
@@ -62,11 +69,25 @@ def run(args: argparse.Namespace) -> int:
     """Tabulate the modes and write the CSV; return the exit code."""
     from lvctl.models.modal_tables import mode_tables
 
+    for option, values, most in (("--times", args.times, MAX_TIMES),
+                                 ("--stations", args.stations, MAX_STATIONS)):
+        if values and len(values) > most:
+            raise InputError(f"{option}: {len(values)} values, at most {most} (got "
+                             f"{_values(values[:3])} ...)")
     vehicle = load_vehicle(args.vehicle)
     if args.times:
         _increasing(args.times, "--times")
     if args.stations:
         _increasing(args.stations, "--stations")
+    if args.times and args.stations:
+        st = vehicle.structure
+        n = args.n_modes or (st.beam.n_modes if st is not None and st.beam is not None
+                             else MAX_MODES)
+        rows = len(args.times) * len(args.stations) * n
+        if rows > MAX_ROWS:
+            raise InputError(f"--times ({len(args.times)} values) x --stations "
+                             f"({len(args.stations)}) x {n} modes (--n-modes): {rows:.3g} rows,"
+                             f" at most {MAX_ROWS:g}")
     try:
         modes = mode_tables(vehicle, args.times, station_m=args.stations, n_modes=args.n_modes)
     except InputError as exc:  # name the option the library's argument came from

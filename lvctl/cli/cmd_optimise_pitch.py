@@ -10,6 +10,7 @@ writes nothing.
 from __future__ import annotations
 
 import argparse
+import sys
 
 from lvctl.cli._types import count, figure_file, real
 import math
@@ -62,8 +63,17 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="latest kick-turn start [s] (default: the mission's)")
     p.add_argument("--zero-lift-q-fraction", type=real(lo=0.0, lo_open=True, hi=1.0), default=0.1,
                    help="end the zero-lift turn when q has fallen to this fraction of its peak")
+    p.add_argument("--zero-lift-start-q-fraction", type=_fraction_or_none, default=0.25,
+                   metavar="F|none",
+                   help="start the zero-lift turn at the latest where q first reaches this "
+                        "fraction of its peak, so that alpha = 0 wherever q is above it "
+                        "(default 0.25); 'none' lets the transition after the kick fly alpha "
+                        "up to the q-alpha limit into high q (the q-alpha-limited program)")
     p.add_argument("--zero-lift-end-s", type=real(),
                    help="end the zero-lift turn at this time instead")
+    p.add_argument("--min-step-s", type=real(lo=0.0, hi=9.99), default=0.5,
+                   help="shortest pitch-program step [s] (default 0.5: the guidance period "
+                        "of lvctl's default flight software, 20 x 0.025 s)")
     p.add_argument("--n-intervals", type=count(10, 5000), default=120,
                    help="shooting intervals (the grid of the step pitch-rate program)")
     p.add_argument("--fixed-cutoff", action="store_true",
@@ -72,11 +82,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _fraction_or_none(text: str):
+    """A fraction in (0, 1), or ``none`` (no zero-lift start rule)."""
+    if text.strip().lower() == "none":
+        return None
+    v = real(lo=0.0, lo_open=True)(text)
+    if not v < 1.0:
+        raise argparse.ArgumentTypeError(f"{text} must be < 1 (or 'none')")
+    return v
+
+
 def _read_wind(path: str):
     """The in-plane mean wind (checked like every wind file: speeds, altitudes, rows)."""
     from lvctl.env.wind.measured import read_profile
 
     prof = read_profile(path)
+    h0 = float(prof.altitude_m[0])
+    if h0 > 0.0:  # said, not silently extrapolated
+        print(f"lvctl optimise-pitch: note: the wind {path} starts at {h0:g} m: below it the "
+              f"optimiser holds its first value, {float(prof.wind_m_s[0]):.3g} m/s, down to "
+              "the pad (give rows down to 0 m for another surface wind)", file=sys.stderr)
     return prof.altitude_m, prof.wind_m_s
 
 
@@ -106,7 +131,9 @@ def run(args: argparse.Namespace) -> int:
         "kick_start_min_s": args.kick_start_min_s,
         "kick_start_max_s": args.kick_start_max_s,
         "zero_lift_q_fraction": args.zero_lift_q_fraction,
+        "zero_lift_start_q_fraction": args.zero_lift_start_q_fraction,
         "n_intervals": args.n_intervals,
+        "min_step_s": args.min_step_s,
         "free_cutoff": not args.fixed_cutoff,
         "rotating_earth": not args.no_rotation,
     }

@@ -23,13 +23,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("vehicle", help="vehicle file or bundled name")
     p.add_argument("--trajectory", help="trajectory CSV (lvctl optimise-pitch output); "
                    "default: the vehicle's nominal trajectory")
-    p.add_argument("--law", default="drift-minimum",
+    p.add_argument("--law",
                    choices=("attitude", "drift-minimum", "load-relief", "alpha"),
                    help="control law (default: drift-minimum)")
-    p.add_argument("--omega-c", type=real(lo=0.0, lo_open=True), nargs="+", default=[0.8],
-                   help="target rigid frequency [rad/s]: one value, or values at --t-table")
-    p.add_argument("--zeta-c", type=real(lo=0.0, lo_open=True), nargs="+", default=[0.5],
-                   help="target damping: one value, or values at --t-table")
+    p.add_argument("--omega-c", type=real(lo=0.0, lo_open=True), nargs="+",
+                   help="target rigid frequency [rad/s]: one value, or values at --t-table "
+                        f"(default {_DEFAULTS['omega_c'][0]:g})")
+    p.add_argument("--zeta-c", type=real(lo=0.0, lo_open=True), nargs="+",
+                   help="target damping: one value, or values at --t-table (default "
+                        f"{_DEFAULTS['zeta_c'][0]:g})")
     p.add_argument("--t-table", type=real(), nargs="+",
                    help="flight times [s] of multi-valued --omega-c / --zeta-c tables")
     p.add_argument("--targets", help="filter file whose [schedule] table gives the law and the "
@@ -51,13 +53,38 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--roll-omega-c", type=real(lo=0.0, lo_open=True),
                    help="roll-pair frequency [rad/s] with --axes all (default: the pitch "
                         "target at each slice)")
-    p.add_argument("--roll-zeta-c", type=real(lo=0.0, lo_open=True),
-                   help="roll-pair damping with --axes all (default: the pitch target)")
+    p.add_argument("--roll-zeta-c", type=real(lo=0.0, lo_open=True, hi=1.0, hi_open=True),
+                   help="roll-pair damping with --axes all, in (0, 1) as the pitch targets "
+                        "(default: the pitch target)")
     p.add_argument("--out", required=True, help="output CSV")
     p.add_argument("--plot", type=figure_file,
                    help="figure of gains and roots, PNG unless the suffix says otherwise "
                         "(default: a PNG beside --out)")
     p.set_defaults(func=run)
+
+
+#: Defaults of the options that ``--targets`` replaces (a value given with it is refused).
+_DEFAULTS = {"law": "drift-minimum", "omega_c": [0.8], "zeta_c": [0.5]}
+
+
+def _check_options(args) -> None:
+    """Refuse options that would be ignored, then fill in the defaults."""
+    from lvctl.errors import InputError
+
+    if args.targets:
+        given = [f"--{k.replace('_', '-')}" for k in ("law", "omega_c", "zeta_c", "t_table",
+                                                       "blend", "b0")
+                 if getattr(args, k) is not None]
+        if given:
+            raise InputError(f"--targets {args.targets}: its [schedule] table gives the law and "
+                             f"the targets, which {', '.join(given)} would set too: give one "
+                             "or the other")
+    for k, v in _DEFAULTS.items():
+        if getattr(args, k) is None:
+            setattr(args, k, list(v) if isinstance(v, list) else v)
+    if args.t_table is not None and len(args.omega_c) == 1 and len(args.zeta_c) == 1:
+        raise InputError(f"--t-table {' '.join(f'{x:g}' for x in args.t_table)}: the times of "
+                         "multi-valued --omega-c / --zeta-c tables, but each has one value")
 
 
 def _target(values, t_table, name):
@@ -83,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.plot.autopilot import plot_schedule
     from lvctl.vehicle import load_vehicle
 
+    _check_options(args)
     vehicle = load_vehicle(args.vehicle)
     traj = read_trajectory(args.trajectory) if args.trajectory else vehicle.nominal
     if traj is None:

@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="with --dispersions and a filter that blends rate gyros: also each "
                         "case with the blend weights off by -/+ this fraction (default: the "
                         "filter's design blend_error, else 0.1; 0: none)")
-    p.add_argument("--slosh-damping", type=real(lo=0.0, lo_open=True, hi=1.0),
+    p.add_argument("--slosh-damping", type=real(lo=0.0, lo_open=True, hi=1.0, hi_open=True),
                    help="damping ratio of every slosh mass (e.g. what the tanks' baffles "
                         "must give; default: the vehicle's)")
     p.add_argument("--dispersions", action="store_true",
@@ -69,7 +69,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "window (its [[stages.engines]] names): thrust, gimballed share and "
                         "the engine mixing re-allocated over the engines left; prints the "
                         "trim of the thrust line's offset")
-    p.add_argument("--roll-filter", choices=("forward", "none"), default="forward",
+    p.add_argument("--roll-filter", choices=("forward", "none"),
                    help="the roll command's filter: the filter file's forward (bending) "
                         "filter, as on pitch and yaw (default), or none (a bending filter "
                         "can cost the roll loop its margin; no torsion modes are modelled)")
@@ -82,18 +82,43 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_requirement_args(p)
     q = p.add_argument_group("guidance loop (Mori Fig. 13)")
     q.add_argument("--no-guidance", action="store_true", help="skip the multirate check")
-    q.add_argument("--guidance-ratio", type=count(1, 1000), default=20, help="N = T_g / T_c")
+    q.add_argument("--guidance-ratio", type=count(1, 1000), help="N = T_g / T_c (default 20)")
     q.add_argument("--guidance-omega-rad-s", type=real(lo=0.0, lo_open=True),
                    help="drift-guidance bandwidth (default: the filter file's "
                         "[schedule] guidance_omega_rad_s, else 0.1)")
-    q.add_argument("--guidance-damping", type=real(lo=0.0, lo_open=True), default=0.7,
-                   help="damping of the drift-guidance pair")
-    q.add_argument("--guidance-q-pa", type=real(lo=0.0), default=2000.0,
-                   help="slices after max q below this dynamic pressure get the guidance check")
+    q.add_argument("--guidance-damping", type=real(lo=0.0, lo_open=True),
+                   help="damping of the drift-guidance pair (default 0.7)")
+    q.add_argument("--guidance-q-pa", type=real(lo=0.0),
+                   help="slices after max q below this dynamic pressure get the guidance check "
+                        "(default 2000)")
     p.add_argument("--report", required=True, help="output folder")
     p.add_argument("--no-plots", action="store_true",
                    help="write the tables and summary only (no Bode, Nyquist, Nichols)")
     p.set_defaults(func=run)
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Refuse options that would be ignored (before any work), then fill in the defaults."""
+    from lvctl.errors import InputError
+
+    if args.roll_filter is not None and args.axis not in ("roll", "all"):
+        raise InputError(f"--roll-filter {args.roll_filter}: the roll command's filter, for "
+                         f"--axis roll or all (got --axis {args.axis})")
+    if args.blend_error is not None and not args.dispersions:
+        raise InputError(f"--blend-error {args.blend_error:g}: the blend cases are dispersion "
+                         "cases; give --dispersions")
+    if args.no_guidance:
+        given = [f for f, v in (("--guidance-omega-rad-s", args.guidance_omega_rad_s),
+                                ("--guidance-damping", args.guidance_damping),
+                                ("--guidance-q-pa", args.guidance_q_pa),
+                                ("--guidance-ratio", args.guidance_ratio)) if v is not None]
+        if given:
+            raise InputError(f"{', '.join(given)}: options of the guidance check, which "
+                             "--no-guidance skips")
+    for k, v in (("roll_filter", "forward"), ("guidance_damping", 0.7),
+                 ("guidance_q_pa", 2000.0), ("guidance_ratio", 20)):
+        if getattr(args, k) is None:
+            setattr(args, k, v)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,6 +135,7 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.signoff.run import summary_text, vehicle_signoff
     from lvctl.vehicle import load_vehicle
 
+    _check_options(args)
     output_folder(args.report, "--report")
     vehicle = load_vehicle(args.vehicle)
     if args.slosh_damping is not None:
@@ -242,7 +268,7 @@ def run(args: argparse.Namespace) -> int:
         if vehicle.stages[0].engines and any(e.gimballed for e in vehicle.stages[0].engines):
             from lvctl.models import engine_mixer
 
-            engine_mixer(vehicle, 0).require_uncoupled()
+            engine_mixer(vehicle, 0).require_uncoupled(("pitch",))
         so = vehicle_signoff(vehicle, sched, t, **filt, **opts)
         files = write_report(so, args.report, plots=not args.no_plots, notes=notes)
         text = summary_text(so)

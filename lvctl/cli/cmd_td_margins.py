@@ -26,9 +26,17 @@ __all__ = ["register", "run"]
 
 def _times(text: str) -> list[float]:
     parse = real(lo=0.0)
-    out = [parse(x) for x in text.split(",") if x.strip()]
+    items = text.split(",")
+    if len(items) > 1 and any(not x.strip() for x in items):
+        raise argparse.ArgumentTypeError(f"{text!r}: an empty item between commas (give "
+                                         "times such as 30,60,90)")
+    out = [parse(x) for x in items if x.strip()]
     if not out or len(out) > 200:
         raise argparse.ArgumentTypeError(f"{text!r}: 1 to 200 comma-separated times")
+    dup = sorted({f"{x:g}" for x in out if out.count(x) > 1})
+    if dup:
+        raise argparse.ArgumentTypeError(f"{text!r}: {', '.join(dup)} given twice (each time "
+                                         "counts once)")
     return out
 
 
@@ -56,20 +64,24 @@ def run(args: argparse.Namespace) -> int:
     """Compute and write the margins; return 0."""
     import math
 
-    from lvctl.flight.margins import td_margins
+    from lvctl.flight.job import td_margins_job
     from lvctl.flight.pitch import pitch_plan_from_nominal, read_pitch_plan
-    from lvctl.flight.plan import FlightOptions, flight_plan
+    from lvctl.flight.plan import FlightOptions
     from lvctl.report.flight import write_td_report
 
     vehicle, sched, ff, T = read_design(args)
     pitch = read_pitch_plan(args.pitch) if args.pitch else pitch_plan_from_nominal(vehicle)
-    plan = flight_plan(vehicle, pitch, sched, filter=ff, options=FlightOptions(
-        sample_time_s=T, delay_s=args.delay_s, n_modes=args.modes, slosh=not args.no_slosh))
 
     def progress(i, n):
         print(f"lvctl td-margins: {i}/{n} times", file=sys.stderr, flush=True)
 
-    tab = td_margins(plan, args.times, time_varying=not args.frozen_only, progress=progress)
+    tab = td_margins_job(
+        vehicle, pitch, sched, times_s=args.times, filter=ff,
+        flight=FlightOptions(sample_time_s=T, delay_s=args.delay_s, n_modes=args.modes,
+                             slosh=not args.no_slosh),
+        time_varying=not args.frozen_only, progress=progress, times_option="--times",
+        source=(f"of the pitch program {args.pitch}" if args.pitch else
+                f"along the [nominal] of {vehicle.name}"))
     files = write_td_report(tab, args.out, vehicle=vehicle.name, plots=not args.no_plots)
 
     def f(x, scale=1.0, unit=""):

@@ -31,18 +31,18 @@ def register(subparsers) -> None:
     s = sub.add_parser("synth", help="write a synthetic design wind profile (altitude_m,wind_m_s)")
     s.add_argument("--peak-km", type=real(lo=0.0, hi=100.0), required=True,
                    help="peak altitude, km")
-    s.add_argument("--percentile", type=real(lo=0.0, lo_open=True, hi=99.99), default=95.0,
-                   help="probability level, percent")
+    s.add_argument("--percentile", type=real(lo=0.0, lo_open=True, hi=99.99),
+                   help="probability level, percent (envelope and mori; default 95)")
     s.add_argument("--gust", action="store_true", help="superimpose the 1-cosine gust (envelope)")
     s.add_argument("--method", choices=("envelope", "mori", "reversal"), default="envelope",
                    help="MSFC envelope, Mori's synthetic profile, or Baron's shear reversal")
-    s.add_argument("--azimuth-deg", type=real(), default=90.0, help="launch azimuth (mori)")
+    s.add_argument("--azimuth-deg", type=real(), help="launch azimuth (mori; default 90)")
     s.add_argument("--ensemble", type=Path, help="folder of measured soundings (mori)")
-    s.add_argument("--side", choices=("high", "low"), default="high", help="mori level side")
-    s.add_argument("--wavelength-m", type=real(lo=0.0, lo_open=True), default=3048.0,
-                   help="reversal wavelength")
-    s.add_argument("--max-m-s", type=real(lo=0.0, hi=200.0), default=30.48,
-                   help="reversal peak speed")
+    s.add_argument("--side", choices=("high", "low"), help="mori level side (default high)")
+    s.add_argument("--wavelength-m", type=real(lo=0.0, lo_open=True),
+                   help="reversal wavelength (default 3048)")
+    s.add_argument("--max-m-s", type=real(lo=0.0, hi=200.0),
+                   help="reversal peak speed (default 30.48)")
     s.add_argument("--step-m",
                    type=real(lo=0.1), default=25.0, help="output altitude step")
     s.add_argument("--out", type=Path, required=True, help="output CSV")

@@ -34,7 +34,6 @@ import numpy as np
 import scipy.optimize
 
 from lvctl.autopilot import design_gains, rigid_coefficients
-from lvctl.autopilot.design import InfeasibleDesignError
 from lvctl.core.options import resolve_options
 from lvctl.design.options import CodesignOptions
 from lvctl.design.templates import dispersed_plants
@@ -50,6 +49,7 @@ from lvctl.signoff.loops import (
     discrete_plants,
     plant_modes,
 )
+from lvctl.design.codesign_pool import GenerationPool, score
 from lvctl.design.codesign_space import CodesignResult, CodesignSpace
 from lvctl.design.search import mode_windows, search_grid_hz
 from lvctl.signoff import rules
@@ -259,18 +259,22 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
     # the loops searched on (the rounds add to them) and the best point on them so far
     state = {"active": active, "best": best}
 
-    def objective(u):
+    def record(u, f):
         nonlocal n_eval
         n_eval += 1
-        try:
-            per, _ = prob.evaluate(u, state["active"])
-        except (InfeasibleDesignError, np.linalg.LinAlgError):
-            return 10.0
-        f = -min(float(per.min()), margin_target) + lag_weight * max(prob.lag_deg(u),
-                                                                     0.0) / 90.0
         if f < best["f"]:
             best.update(x=np.array(u, dtype=float), f=f)
         return f
+
+    def objective(u):
+        return record(u, score(prob, u, state["active"], margin_target, lag_weight))
+
+    def generation(_func, points):
+        # scipy's map over a generation: scored together (on the pool's workers), then
+        # recorded in the population's order (the same best whatever the worker count)
+        points = list(points)
+        fs = pool.scores(points, state["active"], margin_target, lag_weight)
+        return [record(u, f) for u, f in zip(points, fs, strict=True)]
 
     def over_budget() -> bool:
         return (o.time_budget_s is not None
@@ -302,11 +306,13 @@ def codesign(vehicle, t_s, *, template, space: CodesignSpace,
                   flush=True)
         return over_budget()  # True stops the search
 
+    pool = GenerationPool(prob, o.workers)
     try:
-        res = scipy.optimize.differential_evolution(objective, bounds, maxiter=int(o.maxiter),
-                                                    popsize=int(popsize), seed=seed, tol=1e-8,
-                                                    polish=False, init=init,
-                                                    callback=callback)
+        with pool:  # the whole population scored before it is updated: any worker count
+            res = scipy.optimize.differential_evolution(
+                objective, bounds, maxiter=int(o.maxiter), popsize=int(popsize), seed=seed,
+                tol=1e-8, polish=False, init=init, callback=callback, updating="deferred",
+                workers=generation)
         x, fx = res.x, res.fun
         x, fx = _polish_and_refine(prob, objective, x, fx, state, lo, hi, bounds, o,
                                    over_budget)

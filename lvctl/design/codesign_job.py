@@ -27,6 +27,7 @@ from lvctl.design.codesign import codesign
 from lvctl.design.codesign_space import CodesignResult, CodesignSpace
 from lvctl.design.filter_file import FilterFile, FilterSection, ScheduleTargets, read_filter
 from lvctl.design.gain_template import gain_template
+from lvctl.design.guidance_pick import pick_guidance
 from lvctl.design.options import CodesignOptions
 from lvctl.design.templates import allpass_template, saturn_template
 from lvctl.errors import InputError
@@ -264,8 +265,15 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
     if r.rate_lowpass is not None:
         chan["q_gyro"] = (FilterSection("low_pass_2", {"freq_hz": r.rate_lowpass[0],
                                                        "damping": r.rate_lowpass[1]}),)
-    meets = bool(r.worst_slack >= 0 and r.stable.all())
     req = search.requirements
+    # the drift guidance rides on the attitude loops the search made: chosen and checked
+    sched = targets.design(vehicle, np.linspace(t0, t1, job.schedule_slices), trajectory=traj)
+    guid = pick_guidance(vehicle, sched, FilterFile(
+        name="check", forward=tpl.sections(r.filter_params), channels=chan,
+        sample_time_s=float(search.sample_time_s)), t, requirements=req,
+        sample_time_s=float(search.sample_time_s), omega_rad_s=job.guidance_omega_rad_s)
+    targets = dataclasses.replace(targets, guidance_omega_rad_s=guid.omega_rad_s)
+    meets = bool(r.worst_slack >= 0 and r.stable.all() and guid.meets)
     design = {"tool": "lvctl codesign", "vehicle": vehicle.name, "law": law,
               "slices": int(job.slices), "t_start_s": t0, "t_end_s": t1,
               "dispersions": ", ".join(x.name for x in disp),
@@ -275,7 +283,8 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
               "worst_slack": float(r.worst_slack), "meets": meets,
               "closed_loops_stable": int(r.stable.sum()), "loops": int(r.stable.size),
               "evaluations": int(r.n_evaluations), "template": tpl.name,
-              "template_params": {k: float(v) for k, v in r.filter_params.items()}}
+              "template_params": {k: float(v) for k, v in r.filter_params.items()},
+              "guidance": guid.note}
     if job.slosh_damping is not None:
         design["slosh_damping"] = float(job.slosh_damping)
     if r.stopped:  # the best point when the search stopped early (continue with --start)
@@ -285,6 +294,5 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
     ff = FilterFile(name=f"{vehicle.name}_bending_filter", forward=tpl.sections(r.filter_params),
                     channels=chan, sample_time_s=float(search.sample_time_s), schedule=targets,
                     rate_blend=blend, design=design)
-    sched = targets.design(vehicle, np.linspace(t0, t1, job.schedule_slices), trajectory=traj)
     return CodesignDesign(filter_file=ff, schedule=sched, result=r, vehicle=vehicle, t_s=t,
                           meets=meets)

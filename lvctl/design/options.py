@@ -80,6 +80,9 @@ class CodesignOptions:
         Stop the search (after the generation running, before polishing) once this
         much wall time has passed; the result is the best point so far and says so
         (``CodesignResult.stopped``).
+    workers : int
+        Processes scoring each generation (:mod:`lvctl.design.codesign_pool`): 1
+        in-process (default), -1 every core. The design is the same for any count.
     """
 
     law: str = "drift-minimum"
@@ -101,10 +104,15 @@ class CodesignOptions:
     add_per_round: int = 6
     progress: bool = False
     time_budget_s: float | None = None
+    workers: int = 1
 
     def __post_init__(self):
         if self.time_budget_s is not None:
             require_real("codesign", "time_budget_s", self.time_budget_s, lo=0.0, strict=True)
+        if isinstance(self.workers, bool) or not isinstance(self.workers, int) or not (
+                self.workers == -1 or 1 <= self.workers <= 1024):
+            raise InputError(f"codesign: workers={self.workers!r} must be -1 (every core) or "
+                             "1 to 1024")
         if self.requirements is None:
             object.__setattr__(self, "requirements", Requirements())
         if self.dispersions is None:

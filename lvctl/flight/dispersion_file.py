@@ -43,7 +43,7 @@ FACTORS = ("mass", "inertia", "thrust", "isp", "cn_alpha", "mode_freq", "mode_da
            "mode_slope", "slosh_freq", "slosh_damping", "actuator_bandwidth")
 #: Absolute offsets (``[offsets]``); ``*_length_fraction``: of ``geometry.length_m``.
 OFFSETS = ("x_cg_m", "x_cp_m", "x_cg_length_fraction", "x_cp_length_fraction",
-           "thrust_misalignment_rad")
+           "thrust_misalignment_rad", "roll_misalignment_rad")
 #: Sensors of ``[sensor_bias]`` and ``[sensor_noise]``, in the rows of ``RunSet.sensor_bias``.
 SENSORS = ("theta_gyro_rad", "q_gyro_rad_s", "a_acc_m_s2", "alpha_rad")
 FAILURE_KINDS = ("actuator_stuck", "actuator_slow", "engine_out")
@@ -51,9 +51,11 @@ FAILURE_KINDS = ("actuator_stuck", "actuator_slow", "engine_out")
 #: for radians, percent for fractions) or describes no vehicle that is flown.
 MAX_STD = {**dict.fromkeys(FACTORS, 0.5), "x_cg_length_fraction": 0.05,
            "x_cp_length_fraction": 0.10, "thrust_misalignment_rad": 0.035,
+           "roll_misalignment_rad": 0.035,
            "theta_gyro_rad": 0.05, "q_gyro_rad_s": 0.05, "a_acc_m_s2": 2.0, "alpha_rad": 0.1}
 #: Largest 1-sigma of the metre offsets, as a fraction of the vehicle's length.
 MAX_LENGTH_FRACTION = {"x_cg_m": 0.05, "x_cp_m": 0.10}
+_MAX_TEXT_CHARS = 4000  # lvctl.vehicle's limit on a text field
 _REACH = 10.0  # an untruncated normal factor must stay positive to 10 sigma
 _CLIP = (1.0, 10.0, False, False, "a truncation in sigmas, e.g. 3")
 _TOP = ("format", "version", "description", "clip_sigma", "factors", "offsets", "sensor_bias",
@@ -344,6 +346,9 @@ def _spec(data, source: str) -> DispersionSpec:
     desc = data.get("description", "")
     if not isinstance(desc, str):
         problems.add("description", desc, "must be text")
+    elif len(desc) > _MAX_TEXT_CHARS:
+        problems.add("description", desc, f"{len(desc)} characters: at most "
+                                          f"{_MAX_TEXT_CHARS} (as a vehicle file's text)")
     clip = _number(data["clip_sigma"], "clip_sigma", problems, *_CLIP) \
         if "clip_sigma" in data else None
     factors = _distributions(data, "factors", FACTORS, problems, clip)

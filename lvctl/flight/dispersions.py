@@ -54,7 +54,7 @@ _FAILURE_COLUMNS = {"failure_code": 0.0, "failure_t_s": -1.0, "actuator_stuck_t_
                     "engine_out_control_loss": 0.0}
 # one random stream per quantity, in this order (a new quantity goes at the end)
 _STREAMS = (*FACTORS, "x_cg", "x_cp", "thrust_misalignment", *(f"bias_{s}" for s in SENSORS),
-            "failure", "failure_t", "noise")
+            "failure", "failure_t", "noise", "roll_misalignment")
 
 
 def _check_for_plan(spec: DispersionSpec, plan) -> None:
@@ -140,11 +140,12 @@ def draw_runs(spec: DispersionSpec, plan, n_runs: int, *, seed: int,
     draws : dict of str to ndarray, shape (n_runs,)
         What each run drew, every column a number (``lvctl.io.write_table``): ``run``;
         ``<factor>_factor`` (1 nominal); ``x_cg_offset_m``, ``x_cp_offset_m``,
-        ``thrust_misalignment_rad``; ``theta_gyro_bias_rad``, ``q_gyro_bias_rad_s``,
-        ``a_acc_bias_m_s2``, ``alpha_bias_rad``; ``failure_code`` (0 none, ``i + 1`` for
-        ``failure[i]``, :meth:`DispersionSpec.failure_legend`), ``failure_t_s``,
-        ``actuator_stuck_t_s``, ``engine_out_t_s`` (-1: none), ``rate_limit_factor``,
-        ``failure_bandwidth_factor``, ``engine_out_thrust_loss``, ``engine_out_control_loss``.
+        ``thrust_misalignment_rad``, ``roll_misalignment_rad``; ``theta_gyro_bias_rad``,
+        ``q_gyro_bias_rad_s``, ``a_acc_bias_m_s2``, ``alpha_bias_rad``; ``failure_code``
+        (0 none, ``i + 1`` for ``failure[i]``, :meth:`DispersionSpec.failure_legend`),
+        ``failure_t_s``, ``actuator_stuck_t_s``, ``engine_out_t_s`` (-1: none),
+        ``rate_limit_factor``, ``failure_bandwidth_factor``, ``engine_out_thrust_loss``,
+        ``engine_out_control_loss``.
 
     Raises
     ------
@@ -180,6 +181,8 @@ def draw_runs(spec: DispersionSpec, plan, n_runs: int, *, seed: int,
                               else draw(spec.offsets.get(f"{q}_m"), q))
     d["thrust_misalignment_rad"] = draw(spec.offsets.get("thrust_misalignment_rad"),
                                         "thrust_misalignment")
+    d["roll_misalignment_rad"] = draw(spec.offsets.get("roll_misalignment_rad"),
+                                      "roll_misalignment")
     for s, col in zip(SENSORS, BIAS_COLUMNS, strict=True):
         d[col] = draw(spec.sensor_bias.get(s), f"bias_{s}")
     d.update({k: np.full(n, v) for k, v in _FAILURE_COLUMNS.items()})
@@ -228,7 +231,8 @@ def draw_runs(spec: DispersionSpec, plan, n_runs: int, *, seed: int,
     runs = RunSet(
         n=n, p_scale=p_scale, p_offset=p_offset, mass_scale=f["mass"],
         thrust_scale=f["thrust"], isp_scale=f["isp"], cn_scale=f["cn_alpha"],
-        misalign_rad=d["thrust_misalignment_rad"], rate_limit_scale=d["rate_limit_factor"],
+        misalign_rad=d["thrust_misalignment_rad"], roll_misalign_rad=d["roll_misalignment_rad"],
+        rate_limit_scale=d["rate_limit_factor"],
         stuck_at_s=stuck, engine_out_at_s=eo_t,
         engine_out_thrust_loss=d["engine_out_thrust_loss"],
         engine_out_control_loss=d["engine_out_control_loss"],

@@ -30,6 +30,7 @@ import numpy as np
 
 from lvctl.core.options import require_int, require_real, resolve_options
 from lvctl.flight.kernel import threads
+from lvctl.flight.lateral_fly import lateral_columns
 from lvctl.flight.plan import FlightPlan, flight_plan
 from lvctl.flight.runs import RunSet
 from lvctl.flight.simulate import FlightResult, fly
@@ -144,6 +145,7 @@ class MonteCarloResult:
         for nm in f.peaks:
             if nm.startswith("Peq_"):
                 cols[f"min_{nm}_N"] = f.peaks[nm]
+        cols.update(lateral_columns(f))  # three-axis flights: yaw, roll, mixing
         cols.update({
             "burnout_altitude_m": f.final["altitude_m"],
             "burnout_speed_m_s": f.final["speed_m_s"],
@@ -179,7 +181,11 @@ class MonteCarloResult:
         tab = self.runs_table()
         for k in ("max_q_alpha_Pa_rad", "max_gimbal_deg", "max_gimbal_rate_deg_s",
                   "max_alpha_deg", "burnout_altitude_m", "burnout_speed_m_s",
-                  "burnout_gamma_deg"):
+                  "burnout_gamma_deg", "max_q_alpha_total_Pa_rad", "max_yaw_gimbal_deg",
+                  "max_sideslip_deg", "max_lateral_drift_m", "max_roll_deg",
+                  "max_roll_rate_deg_s"):
+            if k not in tab:
+                continue
             v = tab[k]
             lines.append(f"  {k:26s} nominal {v[0]:12.5g}   median {np.median(v):12.5g}   "
                          f"worst {np.max(np.abs(v)) if k.startswith('max') else np.min(v):12.5g}")
@@ -199,7 +205,10 @@ def _judge(res: FlightResult, limits: dict) -> tuple[np.ndarray, tuple]:
         if res.time_on_limits_s["position"][i] > 0:
             why.append(f"gimbal on its {math.degrees(limits['gimbal_rad']):.3g} deg limit "
                        f"for {res.time_on_limits_s['position'][i]:.3g} s")
-        qa = res.peaks["q_alpha_Pa_rad"][i]
+        if res.time_on_limits_s.get("mixing", np.zeros(res.n))[i] > 0:
+            why.append("engines on their position limit (the mixing scaled the commands) "
+                       f"for {res.time_on_limits_s['mixing'][i]:.3g} s")
+        qa = res.peaks.get("q_alpha_total_Pa_rad", res.peaks["q_alpha_Pa_rad"])[i]
         if limits.get("q_alpha_Pa_rad") and qa > limits["q_alpha_Pa_rad"]:
             why.append(f"q alpha {qa:.4g} Pa rad over the limit "
                        f"{limits['q_alpha_Pa_rad']:.4g}")
@@ -279,7 +288,7 @@ def monte_carlo(plan: FlightPlan, runs: RunSet, *, draws: dict | None = None,
         tag = hashlib.sha256(pickle.dumps((
             plan.vehicle, plan.pitch, plan.schedule, plan.filter_file, plan.sample_time_s,
             plan.delay_s, plan.n_modes, plan.slosh, runs, o.record_every_s,
-            o.chunk_runs))).hexdigest()[:16]
+            o.chunk_runs, plan.options))).hexdigest()[:16]  # the options too (guidance)
         for i, (a, b) in enumerate(bounds):
             f = ck / f"chunk_{tag}_{a}_{b}.pkl"
             if f.exists():

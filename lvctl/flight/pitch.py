@@ -21,6 +21,8 @@ from lvctl.io import read_table
 
 __all__ = ["PitchPlan", "read_pitch_plan", "pitch_plan_from_nominal"]
 
+_KINDS = ("ascent solution",)  # the metadata kind of an lvctl optimise-pitch CSV
+
 
 @dataclass(frozen=True, eq=False)
 class PitchPlan:
@@ -110,6 +112,16 @@ def read_pitch_plan(path) -> PitchPlan:
     tab.require_range("theta_deg", -180.0, 180.0)
     tab.require_range("gamma_deg", -180.0, 180.0)
     tab.require_range("mass_kg", 0.0, math.inf)
+    # round-off of a solver's output (a speed of -1e-22 at the pad) is clipped, not refused;
+    # more is refused, as the trajectory reader does (lvctl.models.read_trajectory)
+    for name in ("speed_m_s", "mach", "q_Pa"):
+        if name in tab:
+            v = np.asarray(tab[name], dtype=float)
+            tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
+    kind = tab.meta.get("kind")
+    if kind is not None and kind not in _KINDS:
+        raise InputError(f"{path}: metadata kind = {kind!r} is not a pitch program (an lvctl "
+                         f"optimise-pitch CSV says kind: {_KINDS[0]})")
     keep = np.append(np.diff(t) > 1e-9, True)  # a repeated time (a joint) keeps the later row
     raw = tab.meta.get("t_kick_s", "0")
     try:

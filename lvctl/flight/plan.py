@@ -32,7 +32,9 @@ import numpy as np
 from lvctl.core.options import require_int, require_real, resolve_options
 from lvctl.core.tables import hermite_table
 from lvctl.errors import InputError
+from lvctl.flight._coefficients import _ratio_rows, _steps_per_period
 from lvctl.flight.kernel import FlightKernels, flight_kernels
+from lvctl.flight.lateral import AXES_FLOWN, ROLL_FILTERS, LateralPlan, lateral_plan
 from lvctl.flight.pitch import PitchPlan
 from lvctl.loads.equations import mass_above
 from lvctl.models.ascent import ascent_model
@@ -80,6 +82,13 @@ class FlightOptions:
         whichever is first).
     compile : bool
         Compile the flight model (cached); False: CasADi's virtual machine.
+    axes : {"pitch", "all"}
+        ``"all"``: fly the yaw plane and the roll axis beside the pitch flight, the three
+        commands through the engine mixing (:mod:`lvctl.flight.lateral`; the schedule
+        needs yaw and roll gains, the vehicle engines and a roll inertia).
+    roll_filter : {"forward", "none"}
+        The roll command's filter with ``axes="all"``: the forward filter (the sign-off's
+        default) or none.
     """
 
     sample_time_s: float | None = None
@@ -93,9 +102,16 @@ class FlightOptions:
     guidance_limit_rad: float = math.radians(5.0)
     t_end_s: float | None = None
     compile: bool = True
+    axes: str = "pitch"
+    roll_filter: str = "forward"
 
     def __post_init__(self):
         w = "FlightOptions"
+        if self.axes not in AXES_FLOWN:
+            raise InputError(f"{w}: axes = {self.axes!r} is not one of {list(AXES_FLOWN)}")
+        if self.roll_filter not in ROLL_FILTERS:
+            raise InputError(f"{w}: roll_filter = {self.roll_filter!r} is not one of "
+                             f"{list(ROLL_FILTERS)}")
         if self.sample_time_s is not None:
             require_real(w, "sample_time_s", self.sample_time_s, lo=0.0, strict=True)
         require_real(w, "delay_s", self.delay_s, lo=0.0)
@@ -195,6 +211,7 @@ class FlightPlan:
     slosh: bool = True
     options: FlightOptions | None = None
     mass_above_share: np.ndarray | None = None
+    lateral: LateralPlan | None = None
 
     @property
     def t_end_s(self) -> float:
@@ -222,39 +239,6 @@ class FlightPlan:
         return prop_at(self.segments[-1], min(t_s, self.segments[-1].t1_s), lock)
 
 
-def _ratio_rows(P: np.ndarray, idx: dict, Na: np.ndarray, thrust: np.ndarray) -> np.ndarray:
-    """Rows that scale with the flight divided by their scale, held where it vanishes."""
-    P = P.copy()
-    ok = Na > 1e-9 * max(float(np.max(Na)), 1.0)
-    if not np.any(ok):
-        raise InputError("the trajectory has no dynamic pressure: nothing to fly through")
-    first, last = int(np.flatnonzero(ok)[0]), int(np.flatnonzero(ok)[-1])
-    for name in ("Qa", "LA"):
-        rows = P[idx[name]]
-        if rows.size == 0:
-            continue
-        r = np.where(ok, rows / np.where(ok, Na, 1.0), 0.0)
-        r[:, :first] = r[:, first:first + 1]
-        r[:, last + 1:] = r[:, last:last + 1]
-        for j in np.flatnonzero(~ok):  # an interior gap: hold the previous ratio
-            if first < j < last:
-                r[:, j] = r[:, j - 1]
-        P[idx[name]] = r
-    P[idx["Tc"]] = P[idx["Tc"]] / np.maximum(thrust, 1e-9)
-    return P
-
-
-def _steps_per_period(sd, sample_time_s: float) -> int:
-    """RK4 steps per period so that the fastest mode has ``omega h <= 0.5``."""
-    kr, we, _ = sd.actuator
-    fast = [float(kr), float(we)]
-    if sd.n_modes:
-        fast.append(float(np.max(sd.mode_omega_rad_s)))
-    if sd.n_slosh:
-        fast.append(float(np.max(sd.slosh_omega_rad_s)))
-    return max(1, int(math.ceil(max(fast) * sample_time_s / 0.5)))
-
-
 def flight_plan(vehicle, pitch: PitchPlan, schedule, *, filter=None,
                 options: FlightOptions | None = None, **changes) -> FlightPlan:
     """Prepare the flight of a vehicle with its pitch program, gain schedule and filters.
@@ -280,7 +264,9 @@ def flight_plan(vehicle, pitch: PitchPlan, schedule, *, filter=None,
     ------
     lvctl.InputError
         The program runs beyond the vehicle's powered flight, a delay of more than ten
-        periods, no steered flight.
+        periods, no steered flight; with ``axes="all"`` a schedule without yaw or roll
+        gains, a vehicle without engines or roll inertia
+        (:func:`lvctl.flight.lateral.require_three_axes`).
 
     References
     ----------
@@ -305,6 +291,11 @@ def flight_plan(vehicle, pitch: PitchPlan, schedule, *, filter=None,
     veh = with_trajectory(vehicle, traj)
     t_end = min(float(pitch.t_s[-1]), float(vehicle.controlled_end_s))
     if o.t_end_s is not None:
+        if float(o.t_end_s) > t_end + 1e-9:  # not silently cut to the flight's end
+            raise InputError(f"{where}: t_end_s (--t-end) = {float(o.t_end_s):g} s is after the "
+                             f"end of the flight, {t_end:g} s (the program ends at "
+                             f"{float(pitch.t_s[-1]):g} s, the steered flight of "
+                             f"{vehicle.name} at {vehicle.controlled_end_s:g} s)")
         t_end = min(t_end, float(o.t_end_s))
     t0 = float(traj.t_s[0])
     if not t_end > t0 + 2 * T:
@@ -348,6 +339,12 @@ def flight_plan(vehicle, pitch: PitchPlan, schedule, *, filter=None,
         after = np.flatnonzero((np.arange(q.size) > imax) & (q < o.guidance_q_Pa))
         if after.size:
             g_start = float(np.asarray(sd.t_s)[after[0]])
+    lat = None
+    if o.axes == "all":
+        lat = lateral_plan(veh, slice_t_s=np.asarray(sd.t_s), grid_s=grid, t_s=t_s,
+                           schedule=schedule, sample_time_s=T, n_modes=o.n_modes,
+                           slosh=o.slosh, n_sub=n_sub, pad=t0 > 0, roll_filter=o.roll_filter,
+                           channels=channels, forward=fwd, compile=o.compile)
     guid = o.guidance
     tg = filter.schedule if filter is not None else None
     if guid == DriftGuidance() and tg is not None and getattr(tg, "guidance_omega_rad_s", None):
@@ -368,7 +365,7 @@ def flight_plan(vehicle, pitch: PitchPlan, schedule, *, filter=None,
         aero=aero, segments=vehicle_segments(veh), position_limit_rad=act.position_limit_rad,
         rate_limit_rad_s=act.rate_limit_rad_s, index=idx, axial_accel_m_s2=ax,
         schedule=schedule, filter_file=filter, n_modes=o.n_modes, slosh=o.slosh, options=o,
-        mass_above_share=above)
+        mass_above_share=above, lateral=lat)
 
 
 def _span(schedule, t_s):

@@ -59,6 +59,21 @@ class RunSet:
         In-plane wind of each run (positive uprange: a headwind); None: calm.
     gust_m_s : ndarray, shape (n_t, n), optional
         Wind added at the samples (gusts, turbulence in flight time).
+    crosswind_m_s : ndarray, shape (n_alt, n), optional
+        Crosswind of each run along ``+y`` (docs/conventions.md) on ``wind_altitude_m``,
+        flown by the yaw plane of a three-axis plan (``FlightOptions(axes="all")``); None:
+        none. A pitch-only plan ignores it.
+    crosswind_gust_m_s : ndarray, shape (n_t, n), optional
+        Crosswind added at the samples (three-axis plans).
+    roll_torque_Nm : ndarray, shape (n,)
+        Disturbance roll torque (about ``+x``) from ``roll_torque_from_s`` (three-axis plans).
+    roll_misalign_rad : ndarray, shape (n,)
+        Thrust misalignment in roll (three-axis plans): the gimballed engines' thrust
+        tilted tangentially by this angle over the whole flight, a roll torque
+        ``T_c r_bar epsilon_r`` (the torque of a roll deflection ``epsilon_r``), the roll
+        plane's counterpart of ``misalign_rad``.
+    roll_torque_from_s : ndarray, shape (n,)
+        When the roll torque starts (0: the whole flight).
     seed : int
         Seed of the sensor noise.
     run_id : ndarray of int, shape (n,)
@@ -91,12 +106,18 @@ class RunSet:
     wind_m_s: np.ndarray | None = None
     gust_m_s: np.ndarray | None = None
     seed: int = 0
+    crosswind_m_s: np.ndarray | None = None
+    crosswind_gust_m_s: np.ndarray | None = None
+    roll_torque_Nm: np.ndarray | None = None
+    roll_torque_from_s: np.ndarray | None = None
+    roll_misalign_rad: np.ndarray | None = None
     run_id: np.ndarray | None = None
 
     _ONES = ("mass_scale", "thrust_scale", "isp_scale", "cn_scale", "rate_limit_scale",
              "gain_factor")
     _ZEROS = ("misalign_rad", "engine_out_thrust_loss", "engine_out_control_loss",
-              "extra_delay_s", "margin_from_s", "kick_rad")
+              "extra_delay_s", "margin_from_s", "kick_rad", "roll_torque_Nm",
+              "roll_torque_from_s", "roll_misalign_rad")
     _INF = ("stuck_at_s", "engine_out_at_s")
 
     def __post_init__(self):
@@ -129,6 +150,18 @@ class RunSet:
                 raise InputError(f"RunSet: wind_m_s must be (n_alt, {n}) over increasing "
                                  f"wind_altitude_m, got {w.shape} over {h.shape}")
             object.__setattr__(self, "wind_m_s", w)
+            object.__setattr__(self, "wind_altitude_m", h)
+        if self.crosswind_m_s is not None:
+            w = np.asarray(self.crosswind_m_s, dtype=float)
+            h = np.asarray(self.wind_altitude_m if self.wind_altitude_m is not None else [],
+                           dtype=float)
+            if w.ndim == 1:
+                w = np.repeat(w[:, None], n, axis=1)
+            if h.ndim != 1 or w.shape != (h.size, n) or h.size < 2 or np.any(np.diff(h) <= 0) \
+                    or not np.all(np.isfinite(w)):
+                raise InputError(f"RunSet: crosswind_m_s must be finite (n_alt, {n}) over "
+                                 f"increasing wind_altitude_m, got {w.shape} over {h.shape}")
+            object.__setattr__(self, "crosswind_m_s", w)
             object.__setattr__(self, "wind_altitude_m", h)
 
     def take(self, idx) -> RunSet:

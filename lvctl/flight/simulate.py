@@ -20,8 +20,10 @@ import casadi as ca
 import numpy as np
 
 from lvctl.errors import InputError
+from lvctl.flight._coefficients import _tc_apply, _wind_at
 from lvctl.flight.model import ENV_NAMES, initial_state
 from lvctl.flight.kernel import Direct
+from lvctl.flight.lateral_fly import LateralFlight
 from lvctl.flight.plan import FlightPlan
 from lvctl.flight.runs import RunSet
 from lvctl.flight.software import DigitalLaw
@@ -54,7 +56,10 @@ class FlightResult:
         the flight, negative (Mori eq. 16 and 23).
     final : dict of str to ndarray, shape (n,)
         State at the end: ``altitude_m``, ``speed_m_s``, ``gamma_rad``, ``downrange_m``,
-        ``mass_kg``, ``z_m``.
+        ``mass_kg``, ``z_m``. A three-axis plan adds its yaw and roll outputs, peaks
+        (:data:`lvctl.flight.lateral_fly.LATERAL_PEAKS`, ``M_<station>_yaw``,
+        ``M_<station>_resultant``), final ``y_m``, ``psi_rad``, ``phi_rad`` and the time
+        on the mixing's limits (``time_on_limits_s["mixing"]``).
     time_on_limits_s : dict of str to ndarray, shape (n,)
         Time with the gimbal command on its position limit and the gimbal on its rate limit.
     lost_at_s : ndarray, shape (n,)
@@ -95,6 +100,8 @@ class FlightSnapshot:
         Commands computed in the last periods (the delay line).
     theta_guidance_rad : ndarray, shape (n,)
         The guidance attitude command held.
+    lateral : tuple or None
+        The yaw and roll states of a three-axis plan (:meth:`LateralFlight.snapshot`).
     """
 
     k: int
@@ -103,6 +110,7 @@ class FlightSnapshot:
     law: tuple
     commands: np.ndarray
     theta_guidance_rad: np.ndarray
+    lateral: tuple | None = None
 
     def runs(self, n: int) -> FlightSnapshot:
         """The snapshot given to ``n`` runs (a one-run snapshot repeated)."""
@@ -112,20 +120,7 @@ class FlightSnapshot:
         xf, xch = self.law
         return FlightSnapshot(self.k, rep(self.X), rep(self.Y),
                               (rep(xf), {i: rep(x) for i, x in xch.items()}),
-                              rep(self.commands), rep(self.theta_guidance_rad))
-
-
-def _wind_at(runs: RunSet, h: np.ndarray) -> np.ndarray:
-    """Each run's wind at its altitude (linear in altitude, held beyond the profile)."""
-    if runs.wind_m_s is None:
-        return np.zeros_like(h)
-    g = runs.wind_altitude_m
-    hc = np.clip(h, g[0], g[-1])
-    j = np.clip(np.searchsorted(g, hc, side="right") - 1, 0, g.size - 2)
-    f = (hc - g[j]) / (g[j + 1] - g[j])
-    cols = np.arange(h.size)
-    W = runs.wind_m_s
-    return W[j, cols] * (1 - f) + W[j + 1, cols] * f
+                              rep(self.commands), rep(self.theta_guidance_rad), self.lateral)
 
 
 def _aero_intervals(plan: FlightPlan, mach: np.ndarray) -> np.ndarray:
@@ -311,11 +306,18 @@ def fly(plan: FlightPlan, runs: RunSet | None = None, *, record_every_s: float |
         rec_k = rec_k[rec_k >= k0]
         rec = {nm: np.empty((rec_k.size, R)) for nm in rec_names}
         rec_t = t_all[rec_k]
+    lat = None if plan.lateral is None else LateralFlight(  # yaw, roll, mixing (axes="all")
+        plan, runs, t_all, rec_k, p_scale=ps_np, p_offset=po_np, rate_limit_rad_s=rate_lim,
+        n_buffer=n_buf, q_floor_Pa=q_floor)
+    if lat is not None:
+        if start is not None and st.lateral is not None:
+            lat.restore(st.lateral)
+        lat.start(k0)
     for k in range(k0, nk + 1):
         t = float(t_all[k])
         if snapshot_at_s is not None and snap is None and t >= snapshot_at_s - 1e-9:
             snap = FlightSnapshot(k, X.copy(), Y.copy(), law.snapshot(), ubuf.copy(),
-                                  theta_g.copy())
+                                  theta_g.copy(), None if lat is None else lat.snapshot())
         # measurements at t_k
         meas = np.stack([Y[j_th], Y[j_q], Y[j_a], Y[j_al]]) + runs.sensor_bias
         if noisy:
@@ -361,6 +363,7 @@ def fly(plan: FlightPlan, runs: RunSet | None = None, *, record_every_s: float |
         u = law.step(e, g)
         active = t >= runs.margin_from_s
         u = np.where(active, u * runs.gain_factor, u)
+        u = u if lat is None else lat.command(k, t, u)  # the engines' realised pitch command
         ubuf = np.roll(ubuf, 1, axis=0)
         ubuf[0] = u
         d = np.where(active, delay, plan.delay_s)
@@ -410,6 +413,7 @@ def fly(plan: FlightPlan, runs: RunSet | None = None, *, record_every_s: float |
         # lost runs keep their last state
         bad = (~np.all(np.isfinite(Xn), axis=0) | ~np.all(np.isfinite(Yn), axis=0)
                | (np.abs(Xn[5] - th_cmd) > _LOST_ATTITUDE_RAD) | (Xn[0] < -100.0))
+        bad = bad if lat is None else lat.step(k, Y, Yn, w, m, phi, bad, ok, tcs)
         newly = bad & ok
         if np.any(newly):
             lost_at[newly] = t1
@@ -424,16 +428,10 @@ def fly(plan: FlightPlan, runs: RunSet | None = None, *, record_every_s: float |
             next_progress = math.floor(t1) + 1.0
     final = {"altitude_m": X[0].copy(), "downrange_m": X[1].copy(), "speed_m_s": X[2].copy(),
              "gamma_rad": X[3].copy(), "mass_kg": X[4].copy(), "z_m": X[-1].copy()}
+    limits = {"position": on_pos, "rate": on_rate}
+    if lat is not None:
+        lat.finish(rec, peaks, final, limits)
     return FlightResult(t_s=rec_t, outputs=rec, peaks=peaks, final=final,
-                        time_on_limits_s={"position": on_pos, "rate": on_rate},
+                        time_on_limits_s=limits,
                         lost_at_s=lost_at, t_end_s=float(t_all[-1]),
                         compiled=plan.kernels.compiled, extra={"snapshot": snap})
-
-
-def _tc_apply(p: np.ndarray, row: slice, scale: np.ndarray) -> np.ndarray:
-    """Parameters with the gimballed-fraction row scaled per run (engine out)."""
-    if np.all(scale == 1.0):
-        return p
-    out = np.array(np.broadcast_to(p, (p.shape[0], scale.size)))
-    out[row] = out[row] * scale
-    return out

@@ -88,11 +88,17 @@ class Table:
         """Raise :class:`InputError` if a value of ``name`` lies outside ``[lo, hi]``."""
         v = self[name]
         bad = np.nonzero((v < lo) | (v > hi))[0]
-        if bad.size:
-            r = int(bad[0])
-            raise InputError(
-                f"{self._where(r)}: column {name!r} = {float(v[r])!r} is outside [{lo}, {hi}]"
-            )
+        if bad.size:  # every row refused, in file order
+            raise InputError(self.rows_message(
+                bad, lambda r: f"column {name!r} = {float(v[r])!r} is outside [{lo}, {hi}]"))
+
+    def rows_message(self, rows, problem) -> str:
+        """One message naming each row of ``rows`` (file order) with ``problem(row)``."""
+        rows = [int(r) for r in rows]
+        shown = [f"{self._where(r)}: {problem(r)}" for r in rows[:MAX_CELL_PROBLEMS]]
+        more = len(rows) - len(shown)
+        return "\n".join(shown) + (f"\n... and {more} more row(s) in {self.path or 'table'}"
+                                    if more else "")
 
 
 def read_table(
@@ -181,6 +187,7 @@ def read_table(
     if len(rows) < min_rows:
         raise InputError(f"{name}: {len(rows)} data rows, at least {min_rows} needed")
     cols: dict[str, np.ndarray] = {}
+    bad: list[tuple[int, int, str]] = []  # (line, column, problem): every cell refused
     for j, h in enumerate(header):
         vals = np.empty(len(rows))
         for i, row in enumerate(rows):
@@ -188,13 +195,25 @@ def read_table(
             try:
                 v = number_cell(cell)
             except ValueError as exc:
-                raise InputError(f"{name}, line {lines[i]}: column {h!r} has {cell!r}, {exc}"
-                                 ) from None
+                bad.append((lines[i], j, f"{name}, line {lines[i]}: column {h!r} has {cell!r}, "
+                                         f"{exc}"))
+                continue
             if not math.isfinite(v):
-                raise InputError(f"{name}, line {lines[i]}: column {h!r} is {cell!r}")
+                bad.append((lines[i], j, f"{name}, line {lines[i]}: column {h!r} is {cell!r}"))
+                continue
             vals[i] = v
         cols[h] = vals
+    if bad:  # each row's refused cells, in file order
+        bad.sort()
+        shown = [b[2] for b in bad[:MAX_CELL_PROBLEMS]]
+        more = len(bad) - len(shown)
+        raise InputError("\n".join(shown) + (f"\n... and {more} more refused cell(s) in {name}"
+                                              if more else ""))
     return Table(columns=cols, meta=meta, path=name, lines=np.asarray(lines, dtype=int))
+
+
+#: Refused cells listed in one message (the rest are counted).
+MAX_CELL_PROBLEMS = 20
 
 
 #: Longest line of a table accepted (the csv module's field limit).

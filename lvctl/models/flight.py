@@ -146,6 +146,8 @@ def read_trajectory(path) -> TrajectoryTable:
     tab.require_range("altitude_m", *ALTITUDE_RANGE_M)
     if "mach" in tab:
         tab.require_range("mach", -math.inf, 100.0)
+    if "gamma_deg" in tab:  # a flight-path angle, in degrees (as the pitch program's reader)
+        tab.require_range("gamma_deg", -180.0, 180.0)
     speed = np.maximum(tab["speed_m_s"], 0.0)
     keep = np.append(np.diff(t) > 1e-9, True) & (speed > 1e-3)
     if keep.sum() < 2:

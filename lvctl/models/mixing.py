@@ -121,17 +121,27 @@ class EngineMixer:
         with np.errstate(divide="ignore"):
             return np.where(col > 0, self.position_limit_rad / col, 0.0)
 
-    def require_uncoupled(self) -> None:
+    def require_uncoupled(self, axes=("pitch", "yaw", "roll")) -> None:
         """Raise :class:`InputError` when the engines cannot produce the axes apart.
 
         A single-axis analysis then ignores what its command does to the other axes; only
-        the three axes together (the multi-loop check) sign such a vehicle off.
+        the three axes together (the multi-loop check) sign such a vehicle off. An axis
+        the engines cannot move at all (roll, every gimballed engine on the roll axis)
+        couples nothing: the other axes are signed off alone; ``axes`` (those signed off)
+        must each be produced whole.
         """
-        if not np.allclose(self.realised, np.eye(3), atol=1e-9):
+        R = np.asarray(self.realised, dtype=float)
+        if not np.allclose(R - np.diag(np.diag(R)), 0.0, atol=1e-9):
             raise InputError(f"the engines left ({', '.join(self.names)}) cannot produce "
                              "pitch, yaw and roll apart (the mixing's B P is not the "
                              "identity: the axes couple); sign off all three together "
                              "(--axis all)")
+        lost = [a for i, a in enumerate(("pitch", "yaw", "roll"))
+                if a in axes and abs(R[i, i] - 1.0) > 1e-9]
+        if lost:
+            raise InputError(f"the engines left ({', '.join(self.names)}) cannot produce "
+                             f"{' or '.join(lost)} (every gimballed engine on the roll axis: "
+                             f"no {' or '.join(lost)} control)")
 
     def engine_out(self, name: str) -> EngineMixer:
         """The mixing re-allocated over the engines left when ``name`` is lost."""

@@ -87,7 +87,7 @@ _VMODES = {
     "n_modes": ("int", ">0", False),
     "lines": ("strs", "", False),
     "t_s": ("arr", ">=0", False),
-    "damping": ("num", ">=0", False),
+    "damping": ("num", "[0,1)", False),
     "names": ("strs", "", False),
     "observed_pogo_s": ("table", "", False),
     "n_elements": ("int", ">0", False),
@@ -96,7 +96,7 @@ _MODE = {
     "name": ("str", "", True),
     "t_s": ("arr", "", True),
     "freq_hz": ("arr", ">0", True),
-    "damping": ("arr", ">=0", True),
+    "damping": ("arr", "[0,1)", True),
     "generalized_mass_kg": ("arr", ">0", True),
     "shape_engine": ("arr", "", True),
     "shape_tank": ("table", "", True),
@@ -154,6 +154,10 @@ class _Checker:
             return None
         if cons == ">=0" and x < 0:
             self.add(path, "must not be negative", v)
+            return None
+        if cons == "[0,1)" and not 0 <= x < 1:  # a mode's damping ratio
+            self.add(path, "must lie in [0, 1): a damping ratio of 1 or more is critically "
+                     "damped or over-damped, no vibration mode", v)
             return None
         return x
 

@@ -297,7 +297,7 @@ def axes_signoff(vehicle, gains, t_s, *, axes=("pitch",), filter=None,
     if set(axes) != set(AXES):
         for m in mixers if isinstance(mixers, list) else [mixer]:
             if m is not None:
-                m.require_uncoupled()
+                m.require_uncoupled(axes)
     out = {}
     for a in axes:
         if a == "roll":

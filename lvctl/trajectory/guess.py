@@ -90,6 +90,11 @@ def search_kick(aim, scan, *, valid, bisect_steps: int = 12):
     return None, False
 
 
+_Q_ALPHA_PROGRAM = ("the q-alpha-limited program (--zero-lift-start-q-fraction none: the "
+                    "transition after the kick may then fly an angle of attack up to the "
+                    "q-alpha limit into high q, and the zero-lift turn starts later); ")
+
+
 def no_zero_lift_turn(vehicle_name: str, trial: dict, *, tg, opts, wind: bool) -> SolveError:
     """The error when no simulated zero-lift turn flies, in physical terms.
 
@@ -108,11 +113,14 @@ def no_zero_lift_turn(vehicle_name: str, trial: dict, *, tg, opts, wind: bool) -
     fall = (f"the path is horizontal by t = {t[down[0]]:.0f} s at {x[0, down[0]] / 1e3:.1f} km "
             f"and the vehicle falls back" if down.size else
             "the path turns down too early to reach the target")
+    ruled = trial.get("ruled", False)
     head = (f"{vehicle_name}: no zero-lift turn through this wind reaches the "
             f"{tg.kind} target (every kick rate from "
             f"{math.degrees(trial['rates'][0]):.2f} to "
             f"{math.degrees(trial['rates'][-1]):.1f} deg/s, zero-lift starts up to "
-            f"t = {trial['t_zl']:.0f} s): ")
+            f"t = {trial['t_zl']:.0f} s"
+            + (f", where q reaches {opts.zero_lift_start_q_fraction:.0%} of its peak: alpha = 0 "
+               f"wherever q is above it" if ruled else "") + "): ")
     if not wind:
         return SolveError(head + fall + "; check the targets and the vehicle's thrust",
                           status="no_zero_lift_turn", iterations=0)
@@ -125,8 +133,10 @@ def no_zero_lift_turn(vehicle_name: str, trial: dict, *, tg, opts, wind: bool) -
            f"{x[0, i] / 1e3:.1f} km (t = {t[i]:.0f} s, {x[2, i]:.0f} m/s, q = "
            f"{q[i] / 1e3:.1f} kPa): the thrust points that far below the path and turns it "
            f"down; {fall}{lim_txt}. Alternatives: optimise for the monthly-mean wind and fly "
-           f"this profile as a load case ({MEAN_WIND_NOTE}); a lower percentile; or end the "
-           f"zero-lift turn earlier (--zero-lift-end-s, a larger --zero-lift-q-fraction)")
+           f"this profile as a load case ({MEAN_WIND_NOTE}); a lower percentile; "
+           + (_Q_ALPHA_PROGRAM if ruled else "") +
+           "or end the zero-lift turn earlier (--zero-lift-end-s, a larger "
+           "--zero-lift-q-fraction)")
     return SolveError(msg, status="no_zero_lift_turn", iterations=0)
 
 
@@ -152,7 +162,7 @@ def _zero_lift_wind(guess, tg):
 
 
 def wind_failure(vehicle_name: str, err: SolveError, tg, guess, *, relaxed=(),
-                 segment=None) -> SolveError:
+                 segment=None, start_rule: bool = False) -> SolveError:
     """The error when the optimiser fails in a wind, in physical terms.
 
     Parameters
@@ -167,10 +177,13 @@ def wind_failure(vehicle_name: str, err: SolveError, tg, guess, *, relaxed=(),
         Speed targets below the target and their optima (``solve_nlp`` results).
     segment : Segment, optional
         The last propulsion segment (its burnout bounds the cutoff).
+    start_rule : bool
+        The zero-lift start rule was on (the q-alpha-limited program is an alternative).
     """
     where = _zero_lift_wind(guess, tg)
     alt = ("Alternatives: optimise for the monthly-mean wind and fly this profile as a "
-           f"load case ({MEAN_WIND_NOTE}); a lower percentile; end the zero-lift turn "
+           f"load case ({MEAN_WIND_NOTE}); a lower percentile; "
+           + (_Q_ALPHA_PROGRAM if start_rule else "") + "end the zero-lift turn "
            "earlier (--zero-lift-end-s, a larger --zero-lift-q-fraction); a lower target "
            "speed")
     if relaxed and segment is not None:

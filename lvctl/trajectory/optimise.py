@@ -21,7 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from lvctl.models.ascent import ascent_model
-from lvctl.errors import SolveError
+from lvctl.errors import InputError, SolveError
 from lvctl.trajectory.guess import (no_zero_lift_turn, search_kick, wind_failure,
                                     zero_lift_starts)
 from lvctl.trajectory.kernels import shooting_kernels
@@ -115,6 +115,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         model = ascent_model(vehicle, wind=wind, rotating=opts.rotating_earth)
     segs = vehicle_segments(vehicle, last_stage=tg.stage)
     m0 = vehicle.liftoff_mass_kg
+    _check_against_flight(vehicle, segs, tg, opts, m0)
     t_start = time.perf_counter()
     kern = shooting_kernels(model, m0, compile=opts.compile)
     t_kern = time.perf_counter() - t_start
@@ -146,6 +147,15 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         after = np.flatnonzero((np.arange(q.size) > i) & (q < opts.zero_lift_q_fraction * q[i]))
         return float(q[i]), float(t[i]), (float(t[after[0]]) if after.size else t_bo - 0.5)
 
+    def q_start_limit(t, out, q_pk):
+        """Latest zero-lift start of the rule (q first at its fraction of the peak)."""
+        f = opts.zero_lift_start_q_fraction
+        if f is None:
+            return math.inf
+        q = out["q_Pa"]
+        i = int(np.argmax(q >= f * q_pk))
+        return float(np.interp(f * q_pk, q[max(i - 1, 0):i + 1], t[max(i - 1, 0):i + 1])) - 0.5
+
     def kick_end(rate):
         return roller.kick_end(segs, tk, rate, kick_duration_s=_KICK_DURATION0_S,
                                duration_max_s=opts.transition_max_s)
@@ -160,7 +170,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         tms["t_zero_lift_start_s"] = zl_start(rate, policy)
         if "t_zero_lift_end_s" not in fixed:
             tms["t_zero_lift_end_s"] = t_bo - 0.5
-        _, _, _, t, x, out = fly(rate, tms)
+        _, _, _, t, x, out = fly_ruled(rate, tms)
         bad = ~np.all(np.isfinite(x), axis=0) | (x[0] < -1.0)
         back = x[3] > 0.5 * math.pi + 1e-3
         i_bad = int(np.argmax(bad)) if bad.any() else x.shape[1]
@@ -174,10 +184,21 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         t_ref = _seg_containing(segs, tz).t1_s
         return float(np.interp(t_ref, t, x[3])) - _ORBIT_GUESS_GAMMA
 
+    def fly_ruled(rate, tms):
+        """Fly the guess; if its zero-lift start breaks the rule, start earlier and refly."""
+        flown = fly(rate, tms)
+        if not ruling[0]:  # the continuation's guess: the transition as long as it needs
+            return flown
+        t_rule = q_start_limit(flown[3], flown[5], q_end(flown[3], flown[5])[0])
+        if tms["t_kick_end_s"] + opts.transition_min_s < t_rule < tms["t_zero_lift_start_s"]:
+            tms["t_zero_lift_start_s"] = t_rule
+            flown = fly(rate, tms)
+        return flown
+
     def final_times(rate, policy):
         tms = dict(times)
         tms["t_zero_lift_start_s"] = zl_start(rate, policy)
-        _, _, _, t, x, out = fly(rate, tms)
+        _, _, _, t, x, out = fly_ruled(rate, tms)
         q_pk, t_pk, tz = q_end(t, out)
         if "t_zero_lift_end_s" not in fixed:
             tms["t_zero_lift_end_s"] = tz
@@ -200,51 +221,77 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
                      duration_max_s=opts.transition_max_s)  # all scan rates in one call
     policies = zero_lift_starts(tk + _KICK_DURATION0_S, _seg_containing(segs, tk).t1_s,
                                 opts.transition_min_s, opts.transition_max_s)
-    rate, fallback = None, None
-    with np.errstate(all="ignore"):
-        for policy in policies:
-            r, bracketed = search_kick(lambda r, p=policy: aim(r, p), scan,
-                                       valid=lambda r, p=policy: valid(r, p))
-            if r is not None and bracketed:
-                rate = r
-                break
-            if r is not None and fallback is None:
-                fallback = (r, policy)
-        if rate is None and fallback is not None:
-            rate, policy = fallback
-    if rate is None:
-        tms = dict(times, t_zero_lift_start_s=zl_start(scan[0], policies[-1]),
-                   t_zero_lift_end_s=t_bo - 0.5)
-        ph, _, _, t, x, out = fly(scan[0], tms)
-        modes = [p.mode for p in ph for _ in range(p.n + 1)]
-        raise no_zero_lift_turn(vehicle.name, {"t": t, "x": x, "out": out, "modes": modes,
-                                               "t_zl": tms["t_zero_lift_start_s"],
-                                               "rates": scan}, tg=tg, opts=opts,
-                                wind=has_wind)
-    times, q_pk, t_pk = final_times(rate, policy)
-    phases, Z0, R0, *_ = fly(rate, times, hold, opts.n_intervals)
-    bounds = _time_bounds(segs, times, fixed, tg, opts, t_pk)
-    t_warm = time.perf_counter() - t_start - t_kern
+    def find_rate():
+        fallback = None
+        with np.errstate(all="ignore"):
+            for policy in policies:
+                r, bracketed = search_kick(lambda r, p=policy: aim(r, p), scan,
+                                           valid=lambda r, p=policy: valid(r, p))
+                if r is not None and bracketed:
+                    return r, policy
+                if r is not None and fallback is None:
+                    fallback = (r, policy)
+        return fallback or (None, None)
+
     orbit_target = None
     if tg.kind == "orbit":
         mu, R = model.planet.mu_m3_s2, model.planet.radius_m
         rp, ra = R + tg.perigee_m, R + tg.apogee_m
         orbit_target = (-mu / (rp + ra), 2.0 * mu * rp * ra / (rp + ra))
+    rule = opts.zero_lift_start_q_fraction is not None
+    ruling = [rule]  # the guess obeys the zero-lift start rule
 
-    def solve(targets, z0, r0, tms, rate0, q0):
-        return solve_nlp(model, phases, targets, opts, times=tms, bounds=bounds, Z0=z0, R0=r0,
-                         kick_rate0=rate0, m0_kg=m0, q_ref_Pa=q0, orbit_target=orbit_target,
-                         kernels=kern)
+    def attempt(rescue=True):
+        """Guess, grid and solve; without the rule in the guess, solve unruled first."""
+        rate, policy = find_rate()
+        if rate is None:
+            latest = zl_start(scan[0], policies[-1])
+            tms = dict(times, t_zero_lift_start_s=latest, t_zero_lift_end_s=t_bo - 0.5)
+            ph, _, _, t, x, out = fly_ruled(scan[0], tms)
+            modes = [p.mode for p in ph for _ in range(p.n + 1)]
+            raise no_zero_lift_turn(vehicle.name, {"t": t, "x": x, "out": out, "modes": modes,
+                                                   "t_zl": tms["t_zero_lift_start_s"],
+                                                   "ruled": tms["t_zero_lift_start_s"] < latest,
+                                                   "rates": scan}, tg=tg, opts=opts,
+                                    wind=has_wind)
+        tms, q_pk, t_pk = final_times(rate, policy)
+        phases, Z0, R0, *_ = fly(rate, tms, hold, opts.n_intervals)
+        bounds = _time_bounds(segs, tms, fixed, tg, opts, t_pk)
+
+        def solve(targets, z0, r0, tms0, rate0, q0, o=opts):
+            return solve_nlp(model, phases, targets, o, times=tms0, bounds=bounds, Z0=z0,
+                             R0=r0, kick_rate0=rate0, m0_kg=m0, q_ref_Pa=q0,
+                             orbit_target=orbit_target, kernels=kern)
+
+        try:
+            if rule and not ruling[0]:
+                # the rule as a continuation: the optimum without it first (its transition
+                # flies the kick's alpha out), then the rule from there
+                res = solve(tg, Z0, R0, tms, rate, q_pk,
+                            opts.with_(zero_lift_start_q_fraction=None))
+                return phases, solve(tg, *_restart(res, m0))
+            return phases, solve(tg, Z0, R0, tms, rate, q_pk)
+        except SolveError as err:
+            if not (has_wind and rescue):
+                raise
+            guess = _node_series(model, phases, [z * state_scale(m0)[:, None] for z in Z0],
+                                 R0, tms)
+            return phases, _rescue(solve, err, vehicle.name, tg, segs, guess,
+                                   (Z0, R0, tms, rate, q_pk), m0, rule)
 
     try:
-        res = solve(tg, Z0, R0, times, rate, q_pk)
-    except SolveError as err:
-        if not has_wind:
+        phases, res = attempt()
+    except SolveError as first:
+        if not rule:
             raise
-        guess = _node_series(model, phases, [z * state_scale(m0)[:, None] for z in Z0], R0,
-                             times)
-        res = _rescue(solve, err, vehicle.name, tg, segs, guess,
-                      (Z0, R0, times, rate, q_pk), m0)
+        # the guess that obeys the rule found no turn, or IPOPT failed from it: the
+        # continuation (the error is the first attempt's, in its physical terms)
+        ruling[0] = False
+        try:  # without the wind's speed continuation a second time: it failed once
+            phases, res = attempt(rescue=False)
+        except SolveError:
+            raise _rule_binds(vehicle, first, wind, model, opts) from None
+    t_warm = time.perf_counter() - t_start - t_kern - res["stats"]["t_solve_s"]
     t, x, th, rates, out, modes = _node_series(model, phases, res["Z"], res["R"], res["times"])
     times = res["times"]
     nodes = _series(t, x, th, rates, out)
@@ -267,7 +314,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
                           stats=stats)
 
 
-def _rescue(solve, err, name, tg, segs, guess, start, m0):
+def _rescue(solve, err, name, tg, segs, guess, start, m0, rule):
     """After a failed solve in wind: continuation from relaxed targets, else explain.
 
     A burnout target that the zero-lift turn through a strong wind reaches only with
@@ -278,8 +325,7 @@ def _rescue(solve, err, name, tg, segs, guess, start, m0):
     optima extrapolate to (:func:`lvctl.trajectory.guess.wind_failure`).
     """
     if tg.kind != "burnout":
-        raise wind_failure(name, err, tg, guess) from None
-    scale = state_scale(m0)[:, None]
+        raise wind_failure(name, err, tg, guess, start_rule=rule) from None
     relaxed = []
     for frac in _RELAX_SPEED:
         try:
@@ -287,15 +333,70 @@ def _rescue(solve, err, name, tg, segs, guess, start, m0):
         except SolveError:
             break
         relaxed.append((tg.speed_m_s * (1.0 - frac), res))
-        start = ([z / scale for z in res["Z"]], res["R"], res["times"],
-                 res["kick_rate_rad_s"], res["stats"]["q_peak_Pa"])
+        start = _restart(res, m0)
     if not relaxed:
-        raise wind_failure(name, err, tg, guess) from None
+        raise wind_failure(name, err, tg, guess, start_rule=rule) from None
     try:
         return solve(tg, *start)
     except SolveError as err2:
-        raise wind_failure(name, err2, tg, guess, relaxed=relaxed,
-                           segment=segs[-1]) from None
+        raise wind_failure(name, err2, tg, guess, relaxed=relaxed, segment=segs[-1],
+                           start_rule=rule) from None
+
+
+def _rule_binds(vehicle, first: SolveError, wind, model, opts) -> SolveError:
+    """The error when the zero-lift start rule is what fails: said so, if it is.
+
+    The same problem without the rule is solved once: if it solves, the rule binds (not
+    the limits the wind's diagnosis names), and the error says how much angle of attack
+    the program without it flies into high ``q``; else the first error stands.
+    """
+    f = opts.zero_lift_start_q_fraction
+    try:
+        free = optimise_ascent(vehicle, wind=wind, model=model,
+                               options=opts.with_(zero_lift_start_q_fraction=None))
+    except SolveError:
+        return first
+    n = free.nodes
+    q = np.asarray(n["q_Pa"], dtype=float)
+    high = q > f * q.max()
+    a = np.abs(np.asarray(n["alpha_rad"], dtype=float))
+    i = int(np.argmax(np.where(high, a, 0.0)))
+    qa = float(np.max(np.abs(q * np.asarray(n["alpha_rad"], dtype=float))))
+    msg = (f"{vehicle.name}: the zero-lift start rule binds: no zero-lift turn started before "
+           f"q reaches {f:.0%} of its peak gets through this wind, while without the rule "
+           f"(--zero-lift-start-q-fraction none, or a larger fraction) the optimum solves: its "
+           f"transition flies alpha up to {math.degrees(a[i]):.1f} deg at {q[i] / q.max():.0%} "
+           f"of the peak q (t = {float(n['t_s'][i]):.0f} s; q alpha up to "
+           f"{math.degrees(qa):.0f} Pa deg), which the rule forbids. With the rule: "
+           f"{str(first).split('; solver status:')[0]}")
+    return SolveError(msg, status=first.status, iterations=first.iterations,
+                      worst_constraint=first.worst_constraint)
+
+
+def _check_against_flight(vehicle, segs, tg, opts, m0: float) -> None:
+    """Options the vehicle's flight cannot meet, refused before any work (by their flag)."""
+    t_bo = float(segs[-1].t1_s)
+    if opts.zero_lift_end == "time":
+        lo = tg.kick_start_max_s + opts.kick_duration_min_s + opts.transition_min_s
+        if not lo < float(opts.zero_lift_end_s) < t_bo:
+            raise InputError(f"{vehicle.name}: zero_lift_end_s (--zero-lift-end-s) = "
+                             f"{float(opts.zero_lift_end_s):g} s must lie after the latest kick "
+                             f"and transition ({lo:g} s) and before the burnout of the target "
+                             f"stage ({t_bo:g} s)")
+    s0 = segs[0]
+    a0 = s0.throttle0 * s0.thrust_sl_N / m0  # on the pad: no drag, thrust along the axis
+    if math.isfinite(tg.max_axial_accel_m_s2) and tg.max_axial_accel_m_s2 < a0 * (1 - 1e-9):
+        raise InputError(f"{vehicle.name}: max_axial_accel_m_s2 (--max-axial-accel-m-s2) = "
+                         f"{tg.max_axial_accel_m_s2:g} m/s^2 is below the axial acceleration "
+                         f"at lift-off, {a0:.3g} m/s^2 (sea-level thrust over lift-off mass): "
+                         "no trajectory can meet it")
+
+
+def _restart(res: dict, m0: float) -> tuple:
+    """The start of a solve from an optimum: scaled states, rates, times, kick rate, q peak."""
+    scale = state_scale(m0)[:, None]
+    return ([z / scale for z in res["Z"]], res["R"], res["times"], res["kick_rate_rad_s"],
+            res["stats"]["q_peak_Pa"])
 
 
 def _time_bounds(segs, times, fixed, tg, opts, t_peak):

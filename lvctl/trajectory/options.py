@@ -44,6 +44,12 @@ class AscentOptions:
     transition_min_s, transition_max_s : float
         Bounds of the transition from the kick to the zero-lift turn (optimised pitch
         rate bringing back to zero the angle of attack the kick built up).
+    zero_lift_start_q_fraction : float or None
+        The zero-lift turn starts no later than where the dynamic pressure first reaches
+        this fraction of its peak, so that ``alpha = 0`` holds wherever ``q`` is above it
+        (default a quarter: the kick's angle of attack is gone before the loads matter,
+        whatever the vehicle). The transition then ends earlier than
+        ``transition_max_s`` where it must. ``None``: only the transition bounds.
     zero_lift_end : {"q_fraction", "time"}
         Rule ending the zero-lift turn: when the dynamic pressure has fallen to
         ``zero_lift_q_fraction`` of its peak (after the peak), or at ``zero_lift_end_s``.
@@ -56,6 +62,12 @@ class AscentOptions:
         the cutoff at burnout (the objective then only smooths the steering).
     max_pitch_rate_rad_s : float
         Bound on the free-steering pitch rate.
+    min_step_s : float
+        Shortest step of the pitch program (its steered intervals): default 0.5 s, the
+        guidance period ``T_g = N T_c`` of lvctl's default flight software (20 x 0.025 s,
+        :class:`lvctl.signoff.DriftGuidance`). A steered phase with a decision-time end
+        lasts at least its intervals times this; a fixed stretch shorter than it (a
+        throttle ramp) flies the rate of the step before it.
     n_intervals : int
         Total number of shooting intervals, shared by the phases by duration.
     target_gamma_free : bool
@@ -97,11 +109,13 @@ class AscentOptions:
     kick_rate_max_rad_s: float = math.radians(3.0)
     transition_min_s: float = 1.0
     transition_max_s: float = 30.0
+    zero_lift_start_q_fraction: float | None = 0.25
     zero_lift_end: str = "q_fraction"
     zero_lift_q_fraction: float = 0.1
     zero_lift_end_s: float | None = None
     free_cutoff: bool = True
     max_pitch_rate_rad_s: float = math.radians(3.0)
+    min_step_s: float = 0.5
     n_intervals: int = 120
     target_gamma_free: bool = False
     rotating_earth: bool = True
@@ -129,6 +143,12 @@ class AscentOptions:
         if not 0.0 < self.zero_lift_q_fraction < 1.0:
             raise InputError(f"zero_lift_q_fraction must lie in (0, 1), got "
                              f"{self.zero_lift_q_fraction!r}")
+        f = self.zero_lift_start_q_fraction
+        if f is not None and not (isinstance(f, (int, float)) and 0.0 < f < 1.0):
+            raise InputError(f"zero_lift_start_q_fraction must lie in (0, 1) or be None, got "
+                             f"{f!r}")
+        if not (isinstance(self.min_step_s, (int, float)) and 0.0 <= self.min_step_s < 10.0):
+            raise InputError(f"min_step_s must lie in [0, 10) s, got {self.min_step_s!r}")
         if self.n_intervals < 10:
             raise InputError(f"n_intervals must be at least 10, got {self.n_intervals}")
         if self.kick_duration_max_s < self.kick_duration_min_s:
@@ -157,6 +177,11 @@ class ResolvedTargets:
     kick_start_max_s: float
 
 
+_FLAGS = {"altitude_m": "--target-altitude-m", "speed_m_s": "--target-speed-m-s",
+          "gamma_rad": "--target-gamma-deg", "perigee_m": "--target-perigee-m",
+          "apogee_m": "--target-apogee-m"}
+
+
 def _pick(value, mission, name, default=None):
     if value is not None:
         return value
@@ -178,6 +203,14 @@ def resolve_targets(vehicle, options: AscentOptions) -> ResolvedTargets:
         vals[k] = _pick(getattr(options, "target_" + k), tgt, k)
     need = ("altitude_m", "speed_m_s", "gamma_rad") if kind == "burnout" else (
         "perigee_m", "apogee_m")
+    other = ("perigee_m", "apogee_m") if kind == "burnout" else (
+        "altitude_m", "speed_m_s", "gamma_rad")
+    for k in other:  # a target of the other kind would be silently ignored
+        if getattr(options, "target_" + k) is not None:
+            raise InputError(f"{vehicle.name}: target_{k} ({_FLAGS[k]}) "
+                             f"= {getattr(options, 'target_' + k)!r} is not a {kind} target "
+                             f"(a {kind} target is {', '.join(need)}; target_kind selects "
+                             "the other kind)")
     for k in need:
         if vals[k] is None:
             raise InputError(f"{vehicle.name}: target {kind} needs target_{k}")

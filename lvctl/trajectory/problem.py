@@ -80,7 +80,14 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         Zs.append(Z)
         a, b = tval(ph.t0), tval(ph.t1)
         dt = (b - a) / ph.n
-        if ph.mode in ("transition", "zero_lift", "free"):
+        short = (not isinstance(ph.t0, str) and not isinstance(ph.t1, str)
+                 and (ph.t1 - ph.t0) / ph.n < opts.min_step_s)
+        if ph.mode in ("transition", "free") and short and U_free and p > 0 and \
+                phases[p - 1].mode in ("transition", "free", "zero_lift"):
+            # a fixed stretch shorter than the shortest program step (e.g. a throttle
+            # ramp): it flies the rate of the step before it
+            rate = U_free[-1][:, -1] * _DEG * ca.DM.ones(1, ph.n)
+        elif ph.mode in ("transition", "zero_lift", "free"):
             U = opti.variable(1, ph.n)
             opti.set_initial(U, R0[p] / _DEG)
             U_free.append(U)
@@ -101,7 +108,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         node_t.append(a + dt * ca.DM(np.arange(ph.n + 1)).T)
         node_par.append(ca.repmat(ca.DM(ph.par()), 1, ph.n + 1))
         if isinstance(ph.t0, str) or isinstance(ph.t1, str):
-            add(f"duration[{p}:{ph.mode}]", b - a, 0.05, math.inf)
+            steps = ph.mode in ("transition", "zero_lift", "free")
+            add(f"duration[{p}:{ph.mode}]", b - a,
+                max(0.05, ph.n * opts.min_step_s) if steps else 0.05, math.inf)
     N = sum(ph.n for ph in phases)
     t_kern = time.perf_counter()
     kern = kernels if kernels is not None else shooting_kernels(model, m0_kg,
@@ -126,10 +135,11 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
     Pn = ca.DM(ca.horzcat(*node_par))
     Y = kern.map("Y", n_nodes)(V, Pn)
     off = 0
-    zl_last = None
+    zl_first = zl_last = None
     for p, ph in enumerate(phases):
         cols = list(range(off, off + ph.n + 1))
         if ph.mode == "zero_lift":
+            zl_first = off if zl_first is None else zl_first
             if p > 0 and phases[p - 1].mode == "zero_lift":
                 cols = cols[1:]  # the joint node is already constrained
             add(f"zero_lift_alpha[{p}]", Y[1, cols], 0.0, 0.0)
@@ -147,6 +157,12 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
         # (q_end - fraction * q_peak) / q_peak0: linear in Y with constant coefficients
         add("zero_lift_end_q", Y[0, zl_last] / q_ref_Pa - opts.zero_lift_q_fraction * q_par /
             q_ref_Pa, 0.0, 0.0)
+    start_rule = opts.zero_lift_start_q_fraction is not None and zl_first is not None
+    if start_rule:
+        # alpha = 0 wherever q is above the fraction of its peak: q at the zero-lift start
+        add("zero_lift_start_q", Y[0, zl_first] / q_ref_Pa - opts.zero_lift_start_q_fraction *
+            q_par / q_ref_Pa, -math.inf, 0.0)
+    end_rule = opts.zero_lift_end == "q_fraction" and zl_last is not None
     # state bounds
     # never pitch back past vertical (with a tailwind at low speed the air-relative
     # velocity can point uprange: the zero-lift attitude would flip the vehicle over)
@@ -221,10 +237,9 @@ def solve_nlp(model, phases, tg, opts, *, times, bounds, Z0, R0, kick_rate0, m0_
             raise SolveError("ascent optimisation failed", status=status, iterations=iters,
                              worst_constraint=_worst(sol.value, groups))
         q_new = float(np.max(sol.value(Y[0, :])))
-        if opts.zero_lift_end != "q_fraction" or zl_last is None or \
-                abs(q_new - q_ref) <= 1e-3 * q_new or passes >= 5:
+        if not (start_rule or end_rule) or abs(q_new - q_ref) <= 1e-3 * q_new or passes >= 5:
             break
-        # the zero-lift end is a fraction of the peak q: re-solve warm with the new peak
+        # the zero-lift start and end are fractions of the peak q: re-solve warm with it
         q_ref = q_new
         opti.set_value(q_par, q_ref)
         opti.set_initial(sol.value_variables())

@@ -17,13 +17,18 @@ from collections.abc import Mapping
 from typing import Any, Union
 
 __all__ = ["Problems", "read_dataclass", "to_mapping", "fmt_value", "is_partial",
-           "text_problem", "MAX_NAME_CHARS", "MAX_TEXT_CHARS"]
+           "text_problem", "MAX_NAME_CHARS", "MAX_TEXT_CHARS", "MODE_DAMPING"]
 
 #: Longest name accepted (vehicle, stage, tank, mode, load station), characters: a name
 #: labels a table column, a plot legend and a one-line summary; 200 is a sentence.
 MAX_NAME_CHARS = 200
 #: Longest free text accepted (a description, a path), characters: a page of text.
 MAX_TEXT_CHARS = 4000
+#: A mode's damping ratio (field metadata): in [0, 1); 1 is critically damped, above it
+#: over-damped, no vibration mode (structural damping is 0.005 to 0.05, baffled slosh 0.1).
+MODE_DAMPING = {"min": 0.0, "max": 1.0, "max_open": True,
+                "max_why": "a damping ratio of 1 or more is critically damped or over-damped: "
+                           "no vibration mode"}
 #: Unicode categories refused in names: control characters (NUL, newline, escape),
 #: format characters (the bidirectional overrides that make a name print reversed,
 #: zero-width characters) and line / paragraph separators.
@@ -171,7 +176,10 @@ def _number(value: object, path: str, problems: Problems, meta: Mapping) -> floa
         problems.add(path, "must not be negative", value)
     if lo is not None and v < lo:
         problems.add(path, f"must be >= {lo}", value)
-    if hi is not None and v > hi:
+    if hi is not None and meta.get("max_open") and v >= hi:
+        problems.add(path, f"must be < {hi}" + (f" ({meta['max_why']})" if meta.get("max_why")
+                                                 else ""), value)
+    elif hi is not None and v > hi:
         problems.add(path, f"must be <= {hi}", value)
     return v
 

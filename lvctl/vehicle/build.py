@@ -51,7 +51,7 @@ from lvctl.vehicle.build_parts import (
     check_spec,
 )
 from lvctl.vehicle.io import vehicle_from_mapping
-from lvctl.vehicle.schema import G0_M_S2
+from lvctl.vehicle.schema import G0_M_S2, MAX_MODES
 from lvctl.vehicle.vehicle import Vehicle
 
 __all__ = ["BuildOptions", "BuiltVehicle", "build_vehicle", "Engines", "StageSpec", "Tank",
@@ -91,6 +91,41 @@ class BuildOptions:
     pressure_decay_s: float = 40.0
     min_fill_m: float = 0.05
     significant_digits: int = 10
+
+
+#: ``option: (low, high, low included, high included, whole number)`` of BuildOptions:
+#: a beam of more nodes or times than these, or tables finer than 10 ms, asks for
+#: eigen-solves and tables far beyond any design study (a typing slip, refused first).
+_OPTION_BOUNDS = {
+    "table_dt_s": (0.01, 1.0e4, True, True, False),
+    "beam_nodes": (3, 1000, True, True, True),
+    "beam_times": (1, 100, True, True, True),
+    "n_modes": (1, MAX_MODES, True, True, True),
+    "structural_damping": (0.0, 1.0, True, False, False),
+    "pressure_decay_s": (0.0, math.inf, False, False, False),
+    "min_fill_m": (0.0, math.inf, False, False, False),
+    "significant_digits": (6, 17, True, True, True),
+}
+
+
+def _check_options(opt: BuildOptions) -> None:
+    """Raise :class:`InputError` naming every BuildOptions field out of its range."""
+    bad = []
+    for name, (lo, hi, lo_in, hi_in, whole) in _OPTION_BOUNDS.items():
+        v = getattr(opt, name)
+        kind_ok = (isinstance(v, int) if whole else isinstance(v, int | float)) \
+            and not isinstance(v, bool)
+        try:
+            ok = kind_ok and math.isfinite(float(v)) and (lo <= v if lo_in else lo < v) \
+                and (v <= hi if hi_in else v < hi)
+        except OverflowError:
+            ok = False
+        if not ok:
+            rng = f"{'[' if lo_in else '('}{lo:g}, {hi:g}{']' if hi_in else ')'}"
+            bad.append(f"BuildOptions.{name} = {v!r}: must be "
+                       f"{'a whole number' if whole else 'a number'} in {rng}")
+    if bad:
+        raise InputError("; ".join(bad))
 
 
 @dataclass(frozen=True)
@@ -242,9 +277,7 @@ def build_vehicle(spec: VehicleSpec, *, options: BuildOptions | None = None,
     file holds).
     """
     opt = resolve_options(BuildOptions, options, changes, where="build_vehicle")
-    if opt.beam_nodes < 3 or opt.beam_times < 1 or not opt.table_dt_s > 0:
-        raise InputError(f"BuildOptions: beam_nodes >= 3, beam_times >= 1 and table_dt_s > 0 "
-                         f"(got {opt.beam_nodes}, {opt.beam_times}, {opt.table_dt_s})")
+    _check_options(opt)
     check_spec(spec)
     T = _Toml(opt.significant_digits)
     _header(T, spec)

@@ -255,7 +255,12 @@ class VehicleSpec:
 
 
 def _finite(v) -> bool:
-    return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+    if not isinstance(v, int | float) or isinstance(v, bool):
+        return False
+    try:  # an integer beyond a float's range (10**400) is no finite number either
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
 
 
 _STATIONS = {"aft_m", "fwd_m", "gimbal_station_m"}
@@ -267,11 +272,17 @@ def _numbers(obj, where: str, bad: list[str]) -> None:
     """Every number field finite; stations of any sign, the rest signed by name."""
     for f in fields(obj):
         v = getattr(obj, f.name)
-        if v is None or isinstance(v, str | tuple) or hasattr(v, "__dataclass_fields__"):
+        if v is None or isinstance(v, tuple) or hasattr(v, "__dataclass_fields__"):
+            continue
+        if str(f.type).replace(" ", "") in ("str", "str|None"):  # a name, a stage's name
+            if not isinstance(v, str):
+                bad.append(f"{where}.{f.name}: expected a string (got {v!r})")
             continue
         positive = f.name in _POSITIVE and not (f.name == "radius_m" and isinstance(obj, MassItem))
         if not _finite(v):
-            bad.append(f"{where}.{f.name}: expected a finite number (got {v!r})")
+            r = repr(v)
+            got = r if len(r) <= 40 else f"{r[:20]}... ({len(r)} characters)"
+            bad.append(f"{where}.{f.name}: expected a finite number (got {got})")
         elif f.name not in _STATIONS and (v <= 0 if positive else v < 0):
             bad.append(f"{where}.{f.name}: must be {'positive' if positive else '>= 0'} "
                        f"(got {v!r})")
@@ -293,7 +304,8 @@ def _engines(e: Engines, where: str, bad: list[str]) -> None:
     _numbers(e, where, bad)
     if (e.thrust_sl_N is None) != (e.isp_sl_s is None):
         bad.append(f"{where}: give both thrust_sl_N and isp_sl_s, or neither")
-    elif e.thrust_sl_N is not None and _finite(e.thrust_sl_N) and _finite(e.isp_sl_s):
+    elif e.thrust_sl_N is not None and all(_finite(x) and x > 0 for x in (
+            e.thrust_vac_N, e.isp_vac_s, e.thrust_sl_N, e.isp_sl_s)):  # each checked above
         vac = e.thrust_vac_N / e.isp_vac_s
         sl = e.thrust_sl_N / e.isp_sl_s if e.isp_sl_s > 0 else math.inf
         if abs(sl - vac) > 0.05 * vac:
@@ -305,6 +317,29 @@ def _engines(e: Engines, where: str, bad: list[str]) -> None:
     g = e.gimballed
     if g is not None and (not isinstance(g, int) or not 0 <= g <= e.count):
         bad.append(f"{where}.gimballed: must be a whole number in [0, count] (got {g!r})")
+
+
+def _kinds(spec: VehicleSpec) -> list[str]:
+    """Each component of the class its field asks for (a dict or None is no component)."""
+    bad = [f"{key}: expected {kind.__name__}(...) (got {getattr(spec, key)!r:.80})"
+           for key, kind in (("outline", Outline), ("aero", AeroTable), ("actuator", Actuator),
+                             ("sensors", Sensors)) if not isinstance(getattr(spec, key), kind)]
+    for key, kind in (("stages", StageSpec), ("tanks", Tank), ("masses", MassItem),
+                      ("shell", ShellSegment), ("load_stations", LoadStation)):
+        items = getattr(spec, key)
+        if not isinstance(items, tuple | list):
+            bad.append(f"{key}: expected a tuple of {kind.__name__} (got {items!r:.80})")
+            continue
+        bad += [f"{key}[{i}]: expected {kind.__name__}(...) (got {c!r:.80})"
+                for i, c in enumerate(items) if not isinstance(c, kind)]
+        bad += [f"stages[{i}].engines: expected Engines(...) (got {c.engines!r:.80})"
+                for i, c in enumerate(items) if key == "stages" and isinstance(c, StageSpec)
+                and not isinstance(c.engines, Engines)]
+    if spec.mission is not None and not isinstance(spec.mission, Mission):
+        bad.append(f"mission: expected Mission(...) or None (got {spec.mission!r:.80})")
+    if not isinstance(spec.name, str) or not spec.name.strip():
+        bad.append(f"name: expected the vehicle's name, a non-empty string (got {spec.name!r})")
+    return bad
 
 
 def check_spec(spec: VehicleSpec) -> None:
@@ -320,9 +355,17 @@ def check_spec(spec: VehicleSpec) -> None:
     VehicleError
         Each problem names the component field (``tanks[1].load_kg``) and its value.
     """
-    bad: list[str] = []
+    bad = _kinds(spec)
+    if bad:
+        raise VehicleError(bad, path=spec.name if isinstance(spec.name, str) and spec.name
+                           else "VehicleSpec")
     o = spec.outline
-    xs, rs = tuple(o.station_m), tuple(o.radius_m)
+    try:
+        xs, rs = tuple(o.station_m), tuple(o.radius_m)
+    except TypeError:
+        raise VehicleError([f"outline: station_m and radius_m must be sequences of numbers "
+                            f"(got {o.station_m!r:.60}, {o.radius_m!r:.60})"],
+                           path=spec.name) from None
     if len(xs) < 2 or len(xs) != len(rs):
         raise VehicleError([f"outline: needs two or more stations and one radius each (got "
                             f"{len(xs)} stations, {len(rs)} radii)"], path=spec.name)
@@ -372,10 +415,26 @@ def check_spec(spec: VehicleSpec) -> None:
                        f"{t.bulkhead_ratio!r})")
         if not 0 < t.slosh_damping < 1:
             bad.append(f"tanks[{i}].slosh_damping: must lie in (0, 1) (got {t.slosh_damping!r})")
+        r_body = _widest(xs, rs, t.aft_m, t.fwd_m)
+        if r_body is not None and t.radius_m > r_body * (1 + 1e-9):
+            bad.append(f"tanks[{i}].radius_m: wider than the body, whose outline is at most "
+                       f"{r_body:g} m in radius over the tank's [{t.aft_m:g}, {t.fwd_m:g}] m "
+                       f"(got {t.radius_m!r})")
     if not bad:
         _coverage(spec, L, bad)
     if bad:
         raise VehicleError(bad, path=spec.name)
+
+
+def _widest(xs, rs, a: float, b: float) -> float | None:
+    """The outline's largest radius over ``[a, b]`` (None: an outline not checked yet)."""
+    if not all(_finite(x) for x in (*xs, *rs)) or any(
+            x1 <= x0 for x0, x1 in zip(xs, xs[1:], strict=False)):
+        return None
+    pts = [float(math.fsum([r0, (r1 - r0) * (x - x0) / (x1 - x0)]))
+           for x0, x1, r0, r1 in zip(xs, xs[1:], rs, rs[1:], strict=False)
+           for x in (max(a, x0), min(b, x1)) if max(a, x0) <= min(b, x1)]
+    return max(pts) if pts else None
 
 
 def _coverage(spec: VehicleSpec, L: float, bad: list[str]) -> None:

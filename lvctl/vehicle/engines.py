@@ -43,7 +43,8 @@ class Engine:
     gimballed : bool
         Whether the engine gimbals (in both planes, each axis to the actuator's limit).
     name : str
-        Label in reports (default: the engine's number).
+        Label in reports (default: the engine's number, 1 for the first; no other engine
+        of the stage may be named so).
     """
 
     y_m: float = field(metadata={})
@@ -93,3 +94,13 @@ def check_engines(stage, radius_m: float | None, path: str, problems: Problems) 
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         problems.add(f"{path}.engines", "engine names must be distinct", dup)
+        return
+    # an unnamed engine is named by its number (1, 2, ...): --engine-out and the reports
+    # would take an engine named "3" and the unnamed third engine for one
+    for i, e in enumerate(eng):
+        if not e.name:
+            j = next((k for k, f in enumerate(eng) if f.name == str(i + 1)), None)
+            if j is not None:
+                problems.add(f"{path}.engines[{i}].name", f"missing: an unnamed engine is "
+                             f"named by its number, {i + 1}, which is the name of "
+                             f"{path}.engines[{j}] (name every engine, or none)", e.name)

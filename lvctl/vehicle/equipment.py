@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lvctl.vehicle._reader import Problems
+from lvctl.vehicle._reader import MODE_DAMPING, Problems
 from lvctl.vehicle.schema import _f, _opt, _same_length
 
 __all__ = ["Slosh", "Actuator", "RateBlend", "Sensors", "LoadStation", "MAX_BLEND_WEIGHT"]
@@ -30,7 +30,7 @@ class Slosh:
     mass_kg: tuple[float, ...] = _f(nonnegative=True)
     station_m: tuple[float, ...] = _f()
     freq_hz: tuple[float, ...] = _f(positive=True)
-    damping: tuple[float, ...] = _f(min=0.0, max=1.0)
+    damping: tuple[float, ...] = _f(**MODE_DAMPING)
 
     def _check(self, path: str, problems: Problems) -> None:
         _same_length(self, ("t_s", "mass_kg", "station_m", "freq_hz", "damping"), path, problems)

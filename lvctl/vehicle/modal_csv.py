@@ -61,7 +61,8 @@ _BOUNDS = {
     "time_s": (0.0, math.inf, True, "must not be negative", ""),
     "freq_hz": (0.0, MAX_MODE_FREQ_HZ, False, "must be positive", MODE_FREQ_REASON),
     "generalized_mass_kg": (0.0, math.inf, False, "must be positive", ""),
-    "damping": (0.0, 1.0, True, "must lie in [0, 1]", "must lie in [0, 1]"),
+    "damping": (0.0, 1.0, True, "must lie in [0, 1)", "must lie in [0, 1): a damping ratio "
+                "of 1 or more is critically damped or over-damped, no vibration mode"),
 }
 _PER_TIME = ("freq_hz", "generalized_mass_kg", "damping")
 _RTOL = 1e-9  # equal values of one (mode, time), and equal stations at every time
@@ -197,8 +198,8 @@ def _cells(name: str, lineno: int, cells: dict[str, str], problems: list[str]) -
             continue
         if col in _BOUNDS:
             lo, hi, closed, below, above = _BOUNDS[col]
-            if x > hi or x < lo or (x == lo and not closed):
-                what = above if x > hi else below
+            if x > hi or x < lo or (x == lo and not closed) or (col == "damping" and x >= hi):
+                what = above if x >= hi else below
                 problems.append(f"{where}: column {col!r} has {cell!r}: {what}")
                 ok = False
         v[col] = x

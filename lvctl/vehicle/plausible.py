@@ -55,6 +55,11 @@ EA_RANGE_N = (1.0e5, 1.0e14)
 #: Slender-body theory gives 2 for a nose; flares and fins bring a vehicle to 5 to 20
 #: (Saturn V 5); 100 is no vehicle (a value in per degree would be smaller, not larger).
 MAX_CN_ALPHA_PER_RAD = 100.0
+#: Largest roll-damping derivative accepted, |C_lp| per rad (roll torque over q S D per
+#: radian of p D / 2V). Bodies of revolution have about 0.01, finned rockets 1 to 50
+#: (the fins' normal-force slope times their span in diameters, squared); 1000 is no
+#: vehicle (a dimensional L_p in N m s/rad would be 1e6 or more).
+MAX_CLP_PER_RAD = 1000.0
 #: Generalized mass accepted, as a fraction of (stack mass) x (largest shape value)^2.
 #: The generalized mass is the integral of m shape^2 along the body: at most the stack
 #: mass times the shape's peak squared, whatever the normalisation (lvctl's beam modes,
@@ -226,6 +231,11 @@ def plausible_checks(v, problems: Problems):
         if i == 0 and v.aero.clp_per_rad > 0:
             problems.add("aero.clp_per_rad", "must be <= 0: C_lp < 0 damps roll (a positive "
                          "value would drive it; a sign error?)", v.aero.clp_per_rad)
+        elif i == 0 and v.aero.clp_per_rad < -MAX_CLP_PER_RAD:
+            problems.add("aero.clp_per_rad", f"beyond -{MAX_CLP_PER_RAD:g} per rad: C_lp is "
+                         "the coefficient of roll torque over q S D per radian of p D / 2V, "
+                         "about -0.01 for a body and -1 to -50 with fins (a dimensional L_p "
+                         "in N m s/rad?)", v.aero.clp_per_rad)
 
     def aero() -> None:
         a = v.aero

@@ -19,7 +19,7 @@ from functools import cached_property
 
 import numpy as np
 
-from lvctl.vehicle._reader import MAX_TEXT_CHARS, Problems, fmt_value
+from lvctl.vehicle._reader import MAX_TEXT_CHARS, MODE_DAMPING, Problems, fmt_value
 from lvctl.vehicle.engines import Engine
 
 __all__ = [
@@ -366,7 +366,7 @@ class Beam:
     mass: tuple[BeamMass, ...] = _f()
     EA_N: tuple[float, ...] | None = _opt(positive=True)
     n_modes: int = _opt(3, min=1, max=MAX_MODES)
-    damping: float = _opt(0.01, min=0.0, max=1.0)
+    damping: float = _opt(0.01, **MODE_DAMPING)
 
     def _check(self, path: str, problems: Problems) -> None:
         _same_length(self, ("x_m", "EI_Nm2", "EA_N"), path, problems)
@@ -395,7 +395,7 @@ class ModeTable:
     t_s: tuple[float, ...] = _f(increasing=True, nonnegative=True)
     freq_hz: tuple[float, ...] = _f(positive=True)
     generalized_mass_kg: tuple[float, ...] = _f(positive=True)
-    damping: tuple[float, ...] = _f(min=0.0, max=1.0)
+    damping: tuple[float, ...] = _f(**MODE_DAMPING)
     x_m: tuple[float, ...] = _f(increasing=True)
     shape: tuple[tuple[float, ...], ...] = _f()
     slope_per_m: tuple[tuple[float, ...], ...] = _f()

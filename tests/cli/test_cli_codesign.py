@@ -82,7 +82,7 @@ def test_codesign_records_the_slosh_damping_it_designed_for(tmp_path, capsys):
         cli(["codesign", "saturn_v_class", "--out", str(tmp_path / "x.toml"), "--schedule-out",
              str(tmp_path / "x.csv"), "--slosh-damping", "1.5", "--quiet"])
     assert exc.value.code == 2
-    assert "argument --slosh-damping: 1.5 must be <= 1" in capsys.readouterr().err
+    assert "argument --slosh-damping: 1.5 must be < 1" in capsys.readouterr().err
     assert not (tmp_path / "x.toml").exists(), "nothing written on bad input"
 
 
@@ -181,3 +181,13 @@ def test_ctrl_c_writes_the_best_design_so_far_and_exits_130(tmp_path):
     assert ff.design["stopped"] == "interrupted" and GainSchedule.from_csv(gains).t_s.size == 8
     assert f"continue with --start {out}" in rest_out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f.toml", "g.csv"], "no temp files"
+
+
+def test_workers_option_is_checked_where_parsed(tmp_path, capsys):
+    for bad in ("0", "-3", "two"):
+        with pytest.raises(SystemExit) as exc:
+            cli(["codesign", "saturn_v_class", "--out", str(tmp_path / "f.toml"),
+                  "--workers", bad])
+        err = capsys.readouterr().err
+        assert exc.value.code == 2 and "--workers" in err and bad in err
+    assert not (tmp_path / "f.toml").exists()

@@ -113,8 +113,8 @@ def test_new_wind_on_known_structure_never_compiles_and_matches_vm():
 def test_checksum_mismatch_is_not_loaded(tmp_path):
     veh = load_vehicle("h1_class")
     K.shooting_kernels(ascent_model(veh), veh.liftoff_mass_kg)
-    lib = next(p for p in C.cache_dir().glob("lvk_*.so")
-               if not p.name.startswith("lvk_flight_"))  # the optimiser's library
+    lib = next(p for p in C.cache_dir().glob("lvk_*.so")  # the optimiser's library
+               if not p.name.startswith(("lvk_flight_", "lvk_lateral_")))
     copy = tmp_path / lib.name
     shutil.copy(lib, copy)
     shutil.copy(lib.with_suffix(".sha256"), copy.with_suffix(".sha256"))

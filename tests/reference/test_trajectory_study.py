@@ -22,8 +22,8 @@ import h1_pitch_program  # noqa: E402
 REG = 1e-4  # lvctl's optimum (110 intervals), not Mori's numbers
 CASES = ("calm", "winter", "winter_q20")
 #: lvctl's values at 110 intervals
-ZERO_LIFT_S = {"calm": 78.780899, "winter": 80.040226, "winter_q20": 67.897451}
-KICK_END_TO_ZL_END_S = {"calm": 104.641687, "winter": 104.806267, "winter_q20": 92.294277}
+ZERO_LIFT_S = {"calm": 97.117101, "winter": 98.333056, "winter_q20": 86.125055}
+KICK_END_TO_ZL_END_S = {"calm": 105.818251, "winter": 105.077235, "winter_q20": 92.661195}
 
 
 def _printed(out, label):
@@ -70,9 +70,14 @@ def test_h1_pitch_program_study(capsys):
         assert line.rstrip().endswith(f"basis: {want}"), (label, want)
     # ending the zero-lift turn at 20 % of the peak q instead of 10 % ends it earlier, at
     # the q fraction it was asked for (the rule, to the re-solve tolerance of 1e-3). The
-    # zero-lift *start* is a local choice of the optimiser (two local optima 0.95 kg apart
-    # start it at 24 s or at the end of the first segment, 36.95 s; see issue 20), so the
-    # duration is not compared.
+    # zero-lift *start* is the start rule's: where q first reaches 25 % of its peak (before
+    # the rule, two local optima 0.95 kg apart started it at 24 s or at the end of the
+    # first segment, 36.95 s, after a transition flying 5-7 deg of alpha through high q).
+    for case in CASES:
+        sol = getattr(r, case)
+        q = sol.nodes["q_Pa"]
+        q_start = float(np.interp(sol.times["t_zero_lift_start_s"], sol.nodes["t_s"], q))
+        assert abs(q_start / q.max() - 0.25) < 1e-3 * 2, (case, q_start / q.max())
     for case, frac in (("winter", 0.1), ("winter_q20", 0.2)):
         sol = getattr(r, case)
         q = sol.nodes["q_Pa"]
@@ -86,7 +91,7 @@ def test_h1_pitch_program_study(capsys):
     # Mori: alpha_w "nearly 10 deg" in winter; ours comes from a representative wind, not
     # his Fig. 3 data (not comparable): lvctl's value pinned, the printed deviation checked
     aw = r.alpha_w_peak_deg["winter"]
-    assert aw == pytest.approx(-7.0131108, rel=REG), "lvctl's winter alpha_w (invented wind)"
+    assert aw == pytest.approx(-7.0297071, rel=REG), "lvctl's winter alpha_w (invented wind)"
     line = _printed(out, "alpha_w peak, Mori's sign")
     assert float(line.split("deviation (winter) ")[1].split()[0]) == pytest.approx(
         -aw - 10.0, abs=0.005), "printed deviation from Mori's ~10 deg"
@@ -95,4 +100,4 @@ def test_h1_pitch_program_study(capsys):
     n = r.winter.nodes
     assert np.all(n["theta_rad"][zl] >= n["gamma_rad"][zl] - 1e-6)
     # the peak lies at the jet core of the representative profile (lvctl's value)
-    assert r.alpha_w_peak_altitude_m["winter"] == pytest.approx(10527.776, rel=REG)
+    assert r.alpha_w_peak_altitude_m["winter"] == pytest.approx(10538.423, rel=REG)

@@ -33,13 +33,14 @@ from lvctl.vehicle import load_vehicle
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 
-def _design(name, tmp):
-    """A program optimised through the demo's design mean wind, its schedule and filter."""
+def _design(name, tmp, *, calm=False, n_intervals=60):
+    """A program optimised through the demo's design mean wind (or calm), its schedule and
+    filter."""
     v = load_vehicle(name)
-    wind = example_ensemble().mean()
-    sol = optimise_ascent(v, wind=wind, options=AscentOptions(n_intervals=60))
+    wind = None if calm else example_ensemble().mean()
+    sol = optimise_ascent(v, wind=wind, options=AscentOptions(n_intervals=n_intervals))
     csv = Path(tmp) / f"{name}_pitch.csv"
-    sol.to_csv(csv, wind=(wind.altitude_m, wind.wind_m_s))
+    sol.to_csv(csv, wind=None if calm else (wind.altitude_m, wind.wind_m_s))
     pp = read_pitch_plan(csv)
     vt = with_trajectory(v, read_trajectory(csv))
     t = np.linspace(max(float(pp.t_s[1]), 1.0), min(float(pp.t_s[-1]), v.controlled_end_s), 30)
@@ -94,7 +95,8 @@ def test_joined_model_is_the_ascent_model_at_zero_angle_between_body_and_velocit
 
 def _burnout_check(v, pp, sched, ff, **kw):
     plan = flight_plan(v, pp, sched, filter=ff, compile=False, **kw)
-    runs = RunSet(n=1, wind_altitude_m=pp.design_wind[0], wind_m_s=pp.design_wind[1])
+    runs = (RunSet(n=1) if pp.design_wind is None else
+            RunSet(n=1, wind_altitude_m=pp.design_wind[0], wind_m_s=pp.design_wind[1]))
     res = fly(plan, runs, record_every_s=5.0)
     assert math.isnan(res.lost_at_s[0]), f"the nominal {v.name} was lost"
     tg = pp.state_at(res.t_end_s)
@@ -121,6 +123,19 @@ def test_nominal_flight_reaches_the_programs_burnout_state(name, tmp_path):
     With uniform_beam (Baron's beam, no mission to fly) these are the bundled vehicles.
     """
     v, pp, sched, ff, _ = _design(name, tmp_path)
+    kw = {"n_modes": 0} if ff is None else {}
+    _burnout_check(v, pp, sched, ff, **kw)
+
+
+@pytest.mark.slow  # the saturn design-wind case runs the same code in the default run
+@pytest.mark.parametrize("name", ["saturn_v_class", "h1_class", "atlas_v_401_class"])
+def test_nominal_flight_in_calm_air_reaches_the_programs_burnout_state(name, tmp_path):
+    """The issue's wording: calm air, every bundled vehicle, the default 120-interval program.
+
+    Before the optimiser's zero-lift start rule, atlas_v_401_class missed by 0.69 % in
+    altitude (its calm program flew 9 deg of alpha at half the peak q; docs/flight.md).
+    """
+    v, pp, sched, ff, _ = _design(name, tmp_path, calm=True, n_intervals=120)
     kw = {"n_modes": 0} if ff is None else {}
     _burnout_check(v, pp, sched, ff, **kw)
 

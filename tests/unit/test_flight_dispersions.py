@@ -51,7 +51,7 @@ def test_bundled_example_reads_and_disperses_every_quantity():
     assert s.clip_sigma == 3.0
     assert all(d.clip_sigma == 3.0 for d in s.factors.values())
     assert set(s.offsets) == {"x_cg_length_fraction", "x_cp_length_fraction",
-                              "thrust_misalignment_rad"}
+                              "thrust_misalignment_rad", "roll_misalignment_rad"}
     assert s.failures == ()
     assert s.failure_legend() == "0 none"
 

@@ -86,7 +86,7 @@ def _synthetic() -> tuple[ModeTable, ...]:
                   generalized_mass_kg=(5e5, 4e5, 3e5), damping=(0.01, 0.0, 0.02),
                   x_m=x, shape=table((3, 4)), slope_per_m=table((3, 4))),
         ModeTable(name="axial_1", t_s=(5.0,), freq_hz=(17.3,), generalized_mass_kg=(1e-3,),
-                  damping=(1.0,), x_m=(1.0, 9.0), shape=((1.0, -1 / 3),),
+                  damping=(0.999,), x_m=(1.0, 9.0), shape=((1.0, -1 / 3),),
                   slope_per_m=((0.1, 1e-300),), kind="axial"),
     )
 
@@ -248,7 +248,7 @@ BAD_CSV = [
     ("zero generalized mass", lambda ls: _cell(ls, 4, "generalized_mass_kg", "0"),
      ["line 5", "'generalized_mass_kg'", "'0'", "positive"]),
     ("damping above 1", lambda ls: _cell(ls, 4, "damping", "1.5"),
-     ["line 5", "'damping'", "'1.5'", "[0, 1]"]),
+     ["line 5", "'damping'", "'1.5'", "[0, 1)"]),
     ("negative time", lambda ls: _cell(ls, 4, "time_s", "-2"), ["line 5", "'time_s'", "'-2'"]),
     ("empty mode name", lambda ls: _cell(ls, 6, "mode", ""), ["line 7", "'mode'", "empty"]),
     ("inconsistent frequency", lambda ls: _cell(ls, 10, "freq_hz", "1.5"),

@@ -70,6 +70,28 @@ def test_search_does_not_lose_its_starting_point(vehicle):
     assert r.n_evaluations > 0
 
 
+def test_the_design_is_the_same_for_any_number_of_workers(vehicle):
+    # a generation is scored as a whole (scipy's deferred updating): on two processes the
+    # same scores come back in the same order, so the same design, to the bit
+    space = CodesignSpace(knots_t_s=(1.0, 150.0), accel_corner_bounds_hz=None)
+    kw = dict(template=TPL, space=space, dispersions=DEFAULT_DISPERSIONS[:1], maxiter=3,
+              popsize=3, seed=4)
+    one = codesign(vehicle, T[:2], workers=1, **kw)
+    two = codesign(vehicle, T[:2], workers=2, **kw)
+    assert one.worst_slack == two.worst_slack and one.n_evaluations == two.n_evaluations
+    assert one.omega_c_rad_s.tobytes() == two.omega_c_rad_s.tobytes()
+    assert one.zeta_c.tobytes() == two.zeta_c.tobytes()
+    assert one.filter_params == two.filter_params
+    assert one.slack_per_loop.tobytes() == two.slack_per_loop.tobytes()
+
+
+@pytest.mark.parametrize("workers", [0, -2, 1.5, True])
+def test_bad_worker_counts_are_refused_by_name(vehicle, workers):
+    with pytest.raises(InputError, match="workers"):
+        codesign(vehicle, T[:2], template=TPL, space=CodesignSpace(knots_t_s=(1.0, 150.0)),
+                 workers=workers)
+
+
 def test_bad_space_is_named():
     with pytest.raises(InputError, match="knots_t_s"):
         CodesignSpace(knots_t_s=(10.0, 5.0))
@@ -113,3 +135,33 @@ def test_template_sections_are_the_filter_it_builds(name):
     a = filter_response(tpl.build(**p), f, sample_time_s=0.025)
     b = filter_response(cascade(*(s.build() for s in tpl.sections(p))), f, sample_time_s=0.025)
     np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12, err_msg="same cascade")
+
+
+def test_guidance_bandwidth_is_a_seventh_of_the_late_omega_c_and_is_checked(vehicle):
+    """The shipped blended design: a seventh of its lowest omega_c after max q passes the
+    sign-off's guidance check; the rule gives the saturn_v_filter.toml design's hand-chosen
+    0.05 rad/s (0.347 / 7); a bandwidth given is checked and never changed, and one too
+    fast for the attitude loop fails."""
+    from lvctl.design.filter_file import read_filter
+    from lvctl.design.guidance_pick import SEPARATION, pick_guidance
+
+    ff = read_filter(examples.path("saturn_v_class").with_name("saturn_v_filter_blended.toml"))
+    vb = ff.flown_on(vehicle)
+    t = np.linspace(1.0, 150.45, 40)
+    sched = ff.schedule.design(vb, t)
+    q = rigid_coefficients(vb, vb.nominal, t).q_Pa
+    late = t[np.arange(t.size) > int(np.argmax(q))]
+    want = SEPARATION * float(np.min(np.interp(late, sched.t_s, sched.omega_c_rad_s)))
+    g = pick_guidance(vb, sched, ff, t, requirements=Requirements(), sample_time_s=0.025)
+    assert g.derived and g.meets and g.omega_rad_s == pytest.approx(want, rel=1e-12)
+    f0 = read_filter(examples.path("saturn_v_class").with_name("saturn_v_filter.toml"))
+    tk = np.union1d(t, f0.schedule.t_s)  # slices at the knots: the 130 s one, 0.347 rad/s
+    s0 = f0.schedule.design(vehicle, tk)
+    lk = tk[tk > t[int(np.argmax(q))]]
+    w0 = SEPARATION * float(np.min(np.interp(lk, s0.t_s, s0.omega_c_rad_s)))
+    assert w0 == pytest.approx(f0.schedule.guidance_omega_rad_s, rel=0.01), \
+        "the rule gives the 0.05 rad/s chosen by hand for saturn_v_filter.toml (0.0496)"
+    fast = pick_guidance(vb, sched, ff, t, requirements=Requirements(), sample_time_s=0.025,
+                         omega_rad_s=0.5)
+    assert not fast.derived and fast.omega_rad_s == 0.5 and not fast.meets
+    assert "FAILS" in fast.note

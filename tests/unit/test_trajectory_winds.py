@@ -59,10 +59,21 @@ def saturn():
 def test_h1_solves_through_the_95_percent_envelopes(h1, peak_km, gust):
     # 8 and 12 km: the warm start's bracket, flown on the final grid, crashed (now each
     # bracket is checked there); 10 km: IPOPT failed with a two-interval zero-lift
-    # sub-phase before the first segment boundary (now at least three)
+    # sub-phase before the first segment boundary (now at least three). With the
+    # zero-lift start rule, 10 and 12 km: no guess obeying the rule flies (alpha_w of
+    # 6-12 deg below 3 km turns the path down): solved by the rule's continuation
     sol = optimise_ascent(h1, wind=_wind(peak_km, gust), options=AscentOptions(n_intervals=80))
     assert math.degrees(_assert_zero_lift(sol)) > 3.0
     assert abs(sol.final["perigee_m"] - 180e3) < 1.0
+    _assert_start_rule(sol)
+
+
+def _assert_start_rule(sol, fraction=0.25):
+    """alpha = 0 wherever q is above ``fraction`` of its peak (the zero-lift start rule)."""
+    n = sol.nodes
+    high = n["q_Pa"] > fraction * n["q_Pa"].max()
+    err = n["theta_rad"][high] - (n["gamma_rad"][high] - n["alpha_w_rad"][high])
+    assert np.max(np.abs(err)) < ZL_TOL_RAD, "the zero-lift attitude wherever q > q_max / 4"
 
 
 def test_h1_calm_solves_at_the_default_grid(h1):
@@ -70,6 +81,7 @@ def test_h1_calm_solves_at_the_default_grid(h1):
     # the guess flown on the final grid fell back into the atmosphere (Restoration_Failed)
     sol = optimise_ascent(h1, options=AscentOptions(n_intervals=120))
     _assert_zero_lift(sol)
+    _assert_start_rule(sol)
 
 
 def test_saturn_solves_through_the_6_km_envelope(saturn):
@@ -125,6 +137,24 @@ def test_propellant_message_from_the_relaxed_optima(saturn):
             (0.985 * v, {"times": {"t_cutoff_s": seg.t1_s - 2.0}})]
     msg = str(wind_failure("v", base, tg, _fake_guess(), relaxed=near, segment=seg))
     assert "edge of what the stage can do" in msg
+    # the q-alpha-limited program is an alternative only where the start rule was on
+    alt = "the q-alpha-limited program (--zero-lift-start-q-fraction none"
+    assert alt not in msg
+    assert alt in str(wind_failure("v", base, tg, _fake_guess(), relaxed=near, segment=seg,
+                                   start_rule=True))
+
+
+@pytest.mark.slow  # the message's alternative is checked in the test above (25 s here)
+def test_atlas_10_km_envelope_names_the_q_alpha_program_and_it_solves():
+    # with the zero-lift start rule, no zero-lift turn through this envelope meets the
+    # limits (alpha_w 7.8 deg at 10.2 km); the q-alpha-limited program it names does
+    atlas = load_vehicle("atlas_v_401_class")
+    with pytest.raises(SolveError) as err:
+        optimise_ascent(atlas, wind=_wind(10.0), options=AscentOptions(n_intervals=60))
+    assert "the q-alpha-limited program (--zero-lift-start-q-fraction none" in str(err.value)
+    sol = optimise_ascent(atlas, wind=_wind(10.0), options=AscentOptions(
+        n_intervals=60, zero_lift_start_q_fraction=None))
+    assert math.degrees(_assert_zero_lift(sol)) > 3.0
 
 
 def test_grid_gives_steered_phases_enough_intervals(h1, saturn):

@@ -17,10 +17,11 @@ __all__ = ["design", "BUDGET", "BUDGET_FAST"]
 
 #: Co-design budget of the demo for a vehicle without a shipped design (CodesignJob
 #: fields; ``search`` holds CodesignOptions fields). ``lvctl codesign`` defaults search
-#: much longer; the demo says so and the design is signed off like any other.
+#: much longer; the demo says so and the design is signed off like any other. Every core
+#: scores the generations (the same design as on one).
 BUDGET = {"slices": 16, "schedule_slices": 150, "dispersions": True,
           "search": {"design_slices": 6, "maxiter": 6, "popsize": 6,
-                     "polish_evaluations": 60, "refine_rounds": 1}}
+                     "polish_evaluations": 60, "refine_rounds": 1, "workers": -1}}
 BUDGET_FAST = {"slices": 8, "schedule_slices": 40, "dispersions": False,
                "search": {"design_slices": 4, "maxiter": 3, "popsize": 4,
                           "polish_evaluations": 20, "refine_rounds": 1}}
