@@ -13,8 +13,13 @@ from lvctl.env.wind.ensemble import (
     write_ensemble,
 )
 from lvctl.env.wind.envelope import envelope_profile, shear_reversal
-from lvctl.env.wind.example import make_example_ensemble
-from lvctl.env.wind.measured import read_profile, read_vector_profile, write_profile
+from lvctl.env.wind.example import example_ensemble, make_example_ensemble
+from lvctl.env.wind.measured import (
+    read_ensemble_dir,
+    read_profile,
+    read_vector_profile,
+    write_profile,
+)
 from lvctl.env.wind.mori import band_statistics, mori_profile
 from lvctl.env.wind.profile import uniform_grid
 from lvctl.env.wind.spectrum import VonKarmanSpectrum
@@ -103,6 +108,26 @@ def _split(args) -> int:
         write_profile(tmp / "turbulence.csv", res.turbulence)
     t = res.turbulence.wind_m_s
     print(f"{args.out}: unfiltered/filtered/turbulence.csv; turbulence rms {t.std():.3f} m/s")
+    return 0
+
+
+def _mean(args) -> int:
+    """The in-plane mean of a folder of soundings (or of the example), written as a profile."""
+    if args.soundings is None:
+        ens = example_ensemble(azimuth_deg=90.0 if args.azimuth_deg is None else
+                               args.azimuth_deg, step_m=args.step_m)
+        what = "lvctl's SYNTHETIC example soundings (invented statistics, not climatology)"
+    else:
+        ens = read_ensemble_dir(args.soundings, azimuth_deg=args.azimuth_deg,
+                                step_m=args.step_m)
+        what = f"the soundings in {args.soundings}"
+    mean = ens.mean()
+    write_profile(args.out, mean)
+    h0 = float(mean.altitude_m[0])
+    print(f"{args.out}: the mean of {ens.n_profiles} profiles of {what}, "
+          f"{h0:g}-{float(mean.altitude_m[-1]):g} m"
+          + (f"; below {h0:g} m optimise-pitch holds its first value, "
+             f"{float(mean.wind_m_s[0]):.3g} m/s, down to the pad" if h0 > 0 else ""))
     return 0
 
 

@@ -81,6 +81,18 @@ def register(subparsers) -> None:
     e.add_argument("--out", type=Path, required=True, help="output folder")
     e.set_defaults(wind_func="_ensemble")
 
+    mn = sub.add_parser("mean", help="the design mean wind of a folder of soundings (what "
+                        "optimise-pitch --wind biases for)")
+    mn.add_argument("soundings", type=Path, nargs="?",
+                    help="folder of profile CSVs (in-plane, or vector with --azimuth-deg); "
+                         "default: lvctl's SYNTHETIC example soundings")
+    mn.add_argument("--azimuth-deg", type=real(), default=None,
+                    help="launch azimuth, clockwise from north (vector soundings; default 90 "
+                         "for the example)")
+    mn.add_argument("--step-m", type=real(lo=0.1), default=25.0, help="altitude step")
+    mn.add_argument("--out", type=Path, required=True, help="output CSV (altitude_m,wind_m_s)")
+    mn.set_defaults(wind_func="_mean")
+
     pl = sub.add_parser("plot", help="plot a profile and its shear (PNG, PDF or SVG)")
     pl.add_argument("profile", type=Path, help="profile CSV")
     pl.add_argument("--azimuth-deg", type=real(), help="launch azimuth (vector files)")

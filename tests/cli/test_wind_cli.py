@@ -111,3 +111,34 @@ def test_plot_and_flight_frequency_psd(tmp_path):
     t = read_table(d / "psd.csv")
     np.testing.assert_allclose(t["freq_hz"], 480.0 * t["k_cyc_m"], rtol=1e-9)
     np.testing.assert_allclose(t["psd_m2_s"], t["psd_m3_s2"] / 480.0, rtol=1e-9)
+
+
+def test_wind_mean_writes_the_design_mean_optimise_pitch_reads(tmp_path, capsys):
+    """``lvctl wind mean``: the in-plane mean of a folder of soundings (default the example
+    soundings at azimuth 90 deg), a profile ``optimise-pitch --wind`` reads as it is."""
+    import shutil
+
+    import numpy as np
+
+    from lvctl.cli.main import main as cli
+    from lvctl.env.wind import example_ensemble, read_profile
+    from lvctl.env.wind.envelope import DATA_DIR
+
+    assert cli(["wind", "mean", "--out", str(tmp_path / "m.csv")]) == 0
+    out = capsys.readouterr().out
+    assert "SYNTHETIC example" in out and "holds its first value" in out
+    got, want = read_profile(tmp_path / "m.csv"), example_ensemble().mean()
+    np.testing.assert_allclose(got.altitude_m, want.altitude_m, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(got.wind_m_s, want.wind_m_s, rtol=0, atol=1e-9)
+    d = tmp_path / "soundings"
+    d.mkdir()
+    for f in sorted(DATA_DIR.glob("wind_synthetic_example_*.csv")):
+        shutil.copy(f, d / f.name)
+    assert cli(["wind", "mean", str(d), "--azimuth-deg", "90", "--out",
+                str(tmp_path / "m2.csv")]) == 0
+    np.testing.assert_allclose(read_profile(tmp_path / "m2.csv").wind_m_s, want.wind_m_s,
+                               rtol=0, atol=1e-9)
+    capsys.readouterr()
+    assert cli(["wind", "mean", str(d), "--out", str(tmp_path / "m3.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "azimuth" in err and not (tmp_path / "m3.csv").exists()
