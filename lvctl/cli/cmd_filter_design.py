@@ -17,6 +17,7 @@ import argparse
 from lvctl.core.limits import SAMPLE_TIME_RANGE_S
 
 from lvctl.cli._types import SEED, count, real
+from lvctl.errors import InputError
 
 from lvctl.cli._requirements import add_requirement_args, requirements_from_args
 from lvctl.cli._vehicle import add_trajectory_arg, flown_vehicle
@@ -38,7 +39,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_trajectory_arg(p, "design the filter")
     p.add_argument("--schedule", required=True, help="gain schedule CSV (lvctl schedule)")
     p.add_argument("--out", required=True, help="filter file to write (TOML)")
-    p.add_argument("--table", help="design table CSV (default: beside --out)")
+    p.add_argument("--table", help="per-loop design table CSV of --method windows (default: "
+                   "beside --out); --method signoff writes none")
     p.add_argument("--method", choices=("signoff", "windows"), default="signoff",
                    help="score candidates on the full sign-off checks, or on mode windows")
     p.add_argument("--slices", type=count(2, 10_000), default=8,
@@ -77,6 +79,8 @@ def run(args: argparse.Namespace) -> int:
     from lvctl.design.filter_job import FilterJob, filter_design_vehicle
     from lvctl.io import atomic_outputs, write_table
 
+    if args.table and args.method != "windows":  # asked for, never written: refused first
+        raise InputError(f"--table {args.table}: only --method windows writes a design table")
     job = FilterJob(method=args.method, slices=args.slices, t_start_s=args.t_start,
                     t_end_s=args.t_end, sample_time_s=args.sample_time_s,
                     accelerometer_filter_hz=args.accelerometer_filter_hz,

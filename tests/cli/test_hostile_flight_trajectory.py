@@ -104,3 +104,12 @@ def test_dispersion_description_is_limited_like_a_vehicle_files_text(tmp_path):
                  + "x" * 5000 + '"\n')
     with pytest.raises(InputError, match="description.*5000 characters"):
         read_dispersions(f)
+
+
+def test_filter_design_table_of_the_signoff_method_is_refused(design, tmp_path, capsys):
+    # --method signoff writes no table: a --table asked for was silently not written
+    out = tmp_path / "f.toml"
+    rc, err = _run(["filter-design", "saturn_v_class", "--schedule", design / "g.csv",
+                    "--out", out, "--table", tmp_path / "t.csv"], capsys)
+    assert rc == 2 and "--table" in err and "only --method windows" in err, err
+    assert not out.exists() and not (tmp_path / "t.csv").exists()
