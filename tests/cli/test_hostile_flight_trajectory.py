@@ -12,16 +12,9 @@ import pytest
 from lvctl.cli.main import main as cli
 from lvctl.examples import path as example_path
 from lvctl.io import read_table, write_table
+from clirun import run_cli as _run
 
 
-def _run(args, capsys):
-    try:
-        rc = cli([str(a) for a in args])
-    except SystemExit as exc:  # argparse refused the value where it is parsed
-        rc = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err and "internal error" not in err, err
-    return rc, err
 
 
 @pytest.mark.parametrize("extra, want", [

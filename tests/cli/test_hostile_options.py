@@ -21,19 +21,12 @@ import numpy as np
 import pytest
 
 from lvctl.cli.main import main as cli
+from clirun import run_cli as _run
 
 ROOT = Path(__file__).resolve().parents[2]
 SATURN_FEED = ROOT / "lvctl" / "pogo" / "data" / "saturn_v_feed.toml"
 
 
-def _run(args, capsys):
-    try:
-        rc = cli([str(a) for a in args])
-    except SystemExit as exc:  # argparse refused the value where it is parsed
-        rc = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err and "internal error" not in err, err
-    return rc, err
 
 
 @pytest.fixture(scope="module")

@@ -18,6 +18,7 @@ import tomli_w
 
 from lvctl import examples
 from lvctl.cli.main import main as cli
+from clirun import run_cli
 
 SATURN = examples.path("saturn_v_class")
 BLENDED = SATURN.with_name("saturn_v_filter_blended.toml")
@@ -25,15 +26,7 @@ FEED = SATURN.parents[1] / "pogo" / "data" / "saturn_v_feed.toml"
 
 
 def _run(args, capsys):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a RuntimeWarning before the refusal fails here
-        try:
-            rc = cli([str(a) for a in args])
-        except SystemExit as exc:  # argparse refuses an option where it is parsed
-            rc = exc.code
-    err = capsys.readouterr().err
-    assert "Traceback" not in err and "internal error" not in err, err
-    return rc, err
+    return run_cli(args, capsys, warnings_as_errors=True)
 
 
 def _saturn(tmp_path, change, name="v.toml"):
