@@ -50,6 +50,7 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.flight._coefficients import _ratio_rows
+from lvctl.flight.model import project_servo, servo_rates
 from lvctl.models.axes import yaw_plane
 from lvctl.models.flex import FlexModel, pack_parameters, parameter_index
 from lvctl.models.linearize import flex_model_for
@@ -310,7 +311,8 @@ def _lateral_period(fm: FlexModel, n_sub: int) -> ca.Function:
     fraction ``phi`` of the period and ``c_b`` after it (the computation delay); the
     parameters ``p`` and the actuators' ``live`` (0: stuck) linear over the period; the
     wind angle ``aw`` (its tangent) and the roll torque ``Ld`` held; the actuators' rates
-    clipped at ``rate_lim`` as the pitch flight's.
+    limited at ``rate_lim`` as the pitch flight's (no wind-up: ``servo_rates``,
+    ``project_servo``).
     """
     nxy = len(fm.state_names)
     rf, rh, _ = roll_model()
@@ -323,11 +325,10 @@ def _lateral_period(fm: FlexModel, n_sub: int) -> ca.Function:
     def rhs(x_y, x_r, cy, cr, s):
         p_y, p_r, live = py0 + s * (py1 - py0), pr0 + s * (pr1 - pr0), l0 + s * (l1 - l0)
         dy = fm.f(x_y, ca.vertcat(cy, aw), p_y)
-        dy = ca.vertcat(dy[:nxy - 3], ca.vertcat(ca.fmin(ca.fmax(x_y[nxy - 2], -rl), rl),
-                                                 dy[nxy - 2], dy[nxy - 1]) * live)
+        dy = ca.vertcat(dy[:nxy - 3],
+                        servo_rates(x_y[nxy - 2], dy[nxy - 2], dy[nxy - 1], rl) * live)
         dr = rf(x_r, ca.vertcat(cr, Ld), p_r)
-        dr = ca.vertcat(dr[:2], ca.vertcat(ca.fmin(ca.fmax(x_r[3], -rl), rl), dr[3],
-                                           dr[4]) * live)
+        dr = ca.vertcat(dr[:2], servo_rates(x_r[3], dr[3], dr[4], rl) * live)
         return dy, dr
 
     def rk4(x_y, x_r, s0, s1, cy, cr):
@@ -338,8 +339,9 @@ def _lateral_period(fm: FlexModel, n_sub: int) -> ca.Function:
             k2 = rhs(x_y + 0.5 * h * k1[0], x_r + 0.5 * h * k1[1], cy, cr, a + 0.5 * hs)
             k3 = rhs(x_y + 0.5 * h * k2[0], x_r + 0.5 * h * k2[1], cy, cr, a + 0.5 * hs)
             k4 = rhs(x_y + h * k3[0], x_r + h * k3[1], cy, cr, a + hs)
-            x_y = x_y + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            x_r = x_r + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+            x_y = project_servo(x_y + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0]),
+                                nxy - 2, rl)
+            x_r = project_servo(x_r + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]), 3, rl)
         return x_y, x_r
 
     ya, ra = rk4(xy, xr, 0.0, phi, cya, cra)

@@ -121,6 +121,56 @@ class FlightModel:
         return len(self.state_names)
 
 
+def servo_rates(rate, accel, jerk, rate_limit):
+    """Derivatives of the servo's ``(beta, beta', beta'')`` under its rate limit, no wind-up.
+
+    The gimbal moves at ``clip(beta', +/- limit)``. While the rate state is at or past the
+    limit and driven further out, it is held, and so is ``beta''`` while its own drive
+    pushes out (conditional integration): the rate state does not wind up beyond the limit,
+    and the gimbal leaves the limit as soon as the servo's dynamics turn it back. (Clipping
+    only the gimbal's rate let ``beta'`` integrate on past the limit: after a reversal of
+    the command the gimbal waited for it to come back, an extra lag exactly where the
+    vehicle is rate limited.)
+
+    Parameters
+    ----------
+    rate, accel, jerk : casadi.SX
+        ``beta'`` (the state), ``beta''`` (the state) and the servo's ``beta'''``.
+    rate_limit : casadi.SX
+        The rate limit (> 0).
+
+    Returns
+    -------
+    casadi.SX, shape (3, 1)
+        ``d/dt (beta, beta', beta'')``.
+
+    References
+    ----------
+    Sleeper (1966), pp. 9-13 (engine dynamics and limits); Astrom and Hagglund (1995),
+    section 3.5 (conditional integration against wind-up).
+    """
+    hi, lo = rate >= rate_limit, rate <= -rate_limit
+    held = ca.logic_or(ca.logic_and(hi, accel > 0), ca.logic_and(lo, accel < 0))
+    pushed = ca.logic_or(ca.logic_and(hi, jerk > 0), ca.logic_and(lo, jerk < 0))
+    return ca.vertcat(ca.fmin(ca.fmax(rate, -rate_limit), rate_limit),
+                      ca.if_else(held, 0, accel), ca.if_else(pushed, 0, jerk))
+
+
+def project_servo(x, i_rate: int, rate_limit):
+    """A state after an integration step with its servo's rate back on the limit.
+
+    A fixed step that crosses the limit overshoots it by ``beta'' h`` (a stiff servo's
+    ``beta''`` is large); :func:`servo_rates` then holds the state there. Projected onto
+    the limit, with ``beta''`` (index ``i_rate + 1``) no longer pushing out, the rate state
+    never passes the limit (tests/unit/test_flight.py).
+    """
+    r, a = x[i_rate], x[i_rate + 1]
+    hi, lo = r > rate_limit, r < -rate_limit
+    r_new = ca.fmin(ca.fmax(r, -rate_limit), rate_limit)
+    a_new = ca.if_else(hi, ca.fmin(a, 0), ca.if_else(lo, ca.fmax(a, 0), a))
+    return ca.vertcat(x[:i_rate], r_new, a_new, x[i_rate + 2:])
+
+
 def _vsub(v, sl: slice, new) -> ca.MX:
     """``v`` with rows ``sl`` replaced by ``new``."""
     parts = []
@@ -210,8 +260,7 @@ def flight_model(fm: FlexModel, *, n_sub: int, atmosphere: str = "bspline",
     dxf = fm.f(xf, uf, pf)
     yf = fm.h(xf, uf, pf)
     live = 1 - stuck
-    act = ca.vertcat(ca.fmin(ca.fmax(rest[-2], -rate_lim), rate_lim), dxf[nxf - 2],
-                     dxf[nxf - 1]) * live
+    act = servo_rates(rest[-2], dxf[nxf - 2], dxf[nxf - 1], rate_lim) * live
     zdd, thdd = dxf[3], dxf[1]
     d = th - gam
     v_den = ca.fmax(V, 1e-3)
@@ -280,7 +329,7 @@ def flight_model(fm: FlexModel, *, n_sub: int, atmosphere: str = "bspline",
             k2 = rhs_a(x + 0.5 * h_ * k1, c, wp, pm, rm, em, ap, cp, a0)[0]
             k3 = rhs_a(x + 0.5 * h_ * k2, c, wp, pm, rm, em, ap, cp, a0)[0]
             k4 = rhs_a(x + h_ * k3, c, wp, pb, rb, eb, ap, cp, a0)[0]
-            x = x + h_ / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            x = project_servo(x + h_ / 6 * (k1 + 2 * k2 + 2 * k3 + k4), nX - 3, eb[4])
         return x
 
     ins = [Xp, ca_, cb, phi, wp, p0, p1, ps, po, pr0, pr1, e0, e1, T, ap, cp]

@@ -68,9 +68,11 @@ def test_monte_carlo(flight):
     # printed precision (regressions: no paper number)
     p = out["percentiles"]
     np.testing.assert_allclose(p["max_q_alpha_Pa_rad"], [232, 586, 1302, 1876, 1883], atol=1.0)
-    np.testing.assert_allclose(p["max_gimbal_deg"], [1.755, 1.764, 1.842, 1.905, 1.931],
+    # (the servo's rate state no longer winds up past the limit at the kick: the gimbal
+    # turns back sooner, a sharper transient; before: 1.755 ... 1.931 deg, 10.55 ... 14.86)
+    np.testing.assert_allclose(p["max_gimbal_deg"], [1.759, 1.771, 1.826, 1.904, 1.914],
                                atol=1e-3)
-    np.testing.assert_allclose(p["max_M_sta120_Nm"], [10.55, 10.72, 12.67, 14.49, 14.86],
+    np.testing.assert_allclose(p["max_M_sta120_Nm"], [12.18, 12.25, 13.20, 14.53, 14.86],
                                atol=0.01)
     np.testing.assert_allclose(p["burnout_altitude_m"], [68.38, 69.74, 72.31, 75.28, 75.72],
                                atol=0.01)

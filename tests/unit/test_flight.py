@@ -274,3 +274,23 @@ def test_equivalent_axial_load_peaks_against_the_loads_equations(saturn):
         got = float(res.peaks[f"Peq_{s.name}"][0])
         assert got == pytest.approx(want, rel=1e-9), s.name
         assert got < float(P.min()) < 0  # compression, the bending adds to it
+
+
+def test_rate_limited_servo_does_not_wind_up(saturn):
+    """Driven hard onto its rate limit (gain x8 from 30 s and an attitude kick), the servo's
+    rate state stays on the limit: the gimbal leaves it as soon as the servo turns back.
+
+    Before, only the gimbal's rate was clipped and the rate state integrated on: 1.4 to
+    2.5 times the limit in this flight, an extra lag after every reversal. Bound: the
+    limit itself, to rounding (the state is projected onto it after each step)."""
+    from lvctl.flight.model import state_index
+
+    v, pp, sched, ff, _ = saturn
+    plan = flight_plan(v, pp, sched, filter=ff, compile=False, t_end_s=34.0)
+    runs = RunSet(n=1, gain_factor=[8.0], margin_from_s=[30.0], kick_rad=[0.02])
+    i = state_index(plan.model, "beta_dot")
+    for t in (31.0, 32.0, 33.0):
+        res = fly(plan, runs, snapshot_at_s=t, record_every_s=0.025)
+        rate = float(res.extra["snapshot"].X[i, 0])
+        assert abs(rate) <= plan.rate_limit_rad_s * (1 + 1e-12), (t, rate)
+    assert res.time_on_limits_s["rate"][0] > 1.0, "the flight is really on the rate limit"
