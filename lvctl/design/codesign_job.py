@@ -268,8 +268,9 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
     req = search.requirements
     # the drift guidance rides on the attitude loops the search made: chosen and checked
     sched = targets.design(vehicle, np.linspace(t0, t1, job.schedule_slices), trajectory=traj)
+    forward = tpl.sections(r.filter_params)
     guid = pick_guidance(vehicle, sched, FilterFile(
-        name="check", forward=tpl.sections(r.filter_params), channels=chan,
+        name="check", forward=forward, channels=chan,
         sample_time_s=float(search.sample_time_s)), t, requirements=req,
         sample_time_s=float(search.sample_time_s), omega_rad_s=job.guidance_omega_rad_s)
     targets = dataclasses.replace(targets, guidance_omega_rad_s=guid.omega_rad_s)
@@ -291,7 +292,7 @@ def codesign_vehicle(vehicle, *, job: CodesignJob | None = None, **changes) -> C
         design["stopped"] = r.stopped
     if blend is not None:
         design["blend_error"] = float(job.blend_error)
-    ff = FilterFile(name=f"{vehicle.name}_bending_filter", forward=tpl.sections(r.filter_params),
+    ff = FilterFile(name=f"{vehicle.name}_bending_filter", forward=forward,
                     channels=chan, sample_time_s=float(search.sample_time_s), schedule=targets,
                     rate_blend=blend, design=design)
     return CodesignDesign(filter_file=ff, schedule=sched, result=r, vehicle=vehicle, t_s=t,

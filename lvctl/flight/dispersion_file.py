@@ -32,6 +32,7 @@ from scipy import special
 from lvctl.core.toml import read_toml
 from lvctl.data import bundled_folder
 from lvctl.errors import InputError
+from lvctl.vehicle._reader import MAX_TEXT_CHARS  # a vehicle file's limit on text
 
 __all__ = ["FORMAT", "VERSION", "FACTORS", "OFFSETS", "SENSORS", "FAILURE_KINDS",
            "Distribution", "Failure", "DispersionSpec", "read_dispersions",
@@ -55,7 +56,6 @@ MAX_STD = {**dict.fromkeys(FACTORS, 0.5), "x_cg_length_fraction": 0.05,
            "theta_gyro_rad": 0.05, "q_gyro_rad_s": 0.05, "a_acc_m_s2": 2.0, "alpha_rad": 0.1}
 #: Largest 1-sigma of the metre offsets, as a fraction of the vehicle's length.
 MAX_LENGTH_FRACTION = {"x_cg_m": 0.05, "x_cp_m": 0.10}
-_MAX_TEXT_CHARS = 4000  # lvctl.vehicle's limit on a text field
 _REACH = 10.0  # an untruncated normal factor must stay positive to 10 sigma
 _CLIP = (1.0, 10.0, False, False, "a truncation in sigmas, e.g. 3")
 _TOP = ("format", "version", "description", "clip_sigma", "factors", "offsets", "sensor_bias",
@@ -346,9 +346,9 @@ def _spec(data, source: str) -> DispersionSpec:
     desc = data.get("description", "")
     if not isinstance(desc, str):
         problems.add("description", desc, "must be text")
-    elif len(desc) > _MAX_TEXT_CHARS:
+    elif len(desc) > MAX_TEXT_CHARS:
         problems.add("description", desc, f"{len(desc)} characters: at most "
-                                          f"{_MAX_TEXT_CHARS} (as a vehicle file's text)")
+                                          f"{MAX_TEXT_CHARS} (as a vehicle file's text)")
     clip = _number(data["clip_sigma"], "clip_sigma", problems, *_CLIP) \
         if "clip_sigma" in data else None
     factors = _distributions(data, "factors", FACTORS, problems, clip)

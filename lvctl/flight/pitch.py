@@ -18,6 +18,7 @@ import numpy as np
 
 from lvctl.errors import InputError
 from lvctl.io import read_table
+from lvctl.models.flight import require_no_negative_speeds
 
 __all__ = ["PitchPlan", "read_pitch_plan", "pitch_plan_from_nominal"]
 
@@ -112,12 +113,7 @@ def read_pitch_plan(path) -> PitchPlan:
     tab.require_range("theta_deg", -180.0, 180.0)
     tab.require_range("gamma_deg", -180.0, 180.0)
     tab.require_range("mass_kg", 0.0, math.inf)
-    # round-off of a solver's output (a speed of -1e-22 at the pad) is clipped, not refused;
-    # more is refused, as the trajectory reader does (lvctl.models.read_trajectory)
-    for name in ("speed_m_s", "mach", "q_Pa"):
-        if name in tab:
-            v = np.asarray(tab[name], dtype=float)
-            tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
+    require_no_negative_speeds(tab)  # as the trajectory reader does; round-off clipped below
     kind = tab.meta.get("kind")
     if kind is not None and kind not in _KINDS:
         raise InputError(f"{path}: metadata kind = {kind!r} is not a pitch program (an lvctl "

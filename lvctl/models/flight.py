@@ -114,6 +114,18 @@ class TrajectoryTable:
     path: str = ""
 
 
+def require_no_negative_speeds(tab) -> None:
+    """Refuse a negative speed, Mach number or dynamic pressure in a table (file, row, value).
+
+    Round-off of a solver's output (a speed of -1e-22 m/s at the pad) is let through, to be
+    clipped by the reader; anything more is refused.
+    """
+    for name in ("speed_m_s", "mach", "q_Pa"):
+        if name in tab:
+            v = np.asarray(tab[name], dtype=float)
+            tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
+
+
 def read_trajectory(path) -> TrajectoryTable:
     """Read a trajectory CSV: ``time_s, altitude_m, speed_m_s`` (+ gamma_deg, mach, q_Pa).
 
@@ -137,11 +149,7 @@ def read_trajectory(path) -> TrajectoryTable:
     t = tab["time_s"]
     if np.any(np.diff(t) < 0):
         tab.require_increasing("time_s")
-    # round-off of a solver's output (a speed of -1e-22 at the pad) is clipped, not refused
-    for name in ("speed_m_s", "mach", "q_Pa"):
-        if name in tab:
-            v = np.asarray(tab[name], dtype=float)
-            tab.require_range(name, -1e-6 * max(1.0, float(np.max(np.abs(v)))), math.inf)
+    require_no_negative_speeds(tab)
     tab.require_range("speed_m_s", -math.inf, 2.0e4)
     tab.require_range("altitude_m", *ALTITUDE_RANGE_M)
     if "mach" in tab:

@@ -240,6 +240,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         orbit_target = (-mu / (rp + ra), 2.0 * mu * rp * ra / (rp + ra))
     rule = opts.zero_lift_start_q_fraction is not None
     ruling = [rule]  # the guess obeys the zero-lift start rule
+    unruled = {}  # the continuation's optimum without the rule (for the error, if it fails)
 
     def attempt(rescue=True):
         """Guess, grid and solve; without the rule in the guess, solve unruled first."""
@@ -269,6 +270,7 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
                 # flies the kick's alpha out), then the rule from there
                 res = solve(tg, Z0, R0, tms, rate, q_pk,
                             opts.with_(zero_lift_start_q_fraction=None))
+                unruled["optimum"] = (phases, res)
                 return phases, solve(tg, *_restart(res, m0))
             return phases, solve(tg, Z0, R0, tms, rate, q_pk)
         except SolveError as err:
@@ -290,7 +292,11 @@ def optimise_ascent(vehicle, *, wind=None, options: AscentOptions | None = None,
         try:  # without the wind's speed continuation a second time: it failed once
             phases, res = attempt(rescue=False)
         except SolveError:
-            raise _rule_binds(vehicle, first, wind, model, opts) from None
+            nodes = None
+            if "optimum" in unruled:
+                ph, r = unruled["optimum"]
+                nodes = _series(*_node_series(model, ph, r["Z"], r["R"], r["times"])[:5])
+            raise _rule_binds(vehicle, first, wind, model, opts, nodes=nodes) from None
     t_warm = time.perf_counter() - t_start - t_kern - res["stats"]["t_solve_s"]
     t, x, th, rates, out, modes = _node_series(model, phases, res["Z"], res["R"], res["times"])
     times = res["times"]
@@ -343,20 +349,22 @@ def _rescue(solve, err, name, tg, segs, guess, start, m0, rule):
                            start_rule=rule) from None
 
 
-def _rule_binds(vehicle, first: SolveError, wind, model, opts) -> SolveError:
+def _rule_binds(vehicle, first: SolveError, wind, model, opts, *, nodes=None) -> SolveError:
     """The error when the zero-lift start rule is what fails: said so, if it is.
 
-    The same problem without the rule is solved once: if it solves, the rule binds (not
-    the limits the wind's diagnosis names), and the error says how much angle of attack
-    the program without it flies into high ``q``; else the first error stands.
+    The problem without the rule: its optimum from the continuation (``nodes``), else
+    solved once here. If it solves, the rule binds (not the limits the wind's diagnosis
+    names), and the error says how much angle of attack the program without it flies into
+    high ``q``; else the first error stands.
     """
     f = opts.zero_lift_start_q_fraction
-    try:
-        free = optimise_ascent(vehicle, wind=wind, model=model,
-                               options=opts.with_(zero_lift_start_q_fraction=None))
-    except SolveError:
-        return first
-    n = free.nodes
+    if nodes is None:
+        try:
+            nodes = optimise_ascent(vehicle, wind=wind, model=model,
+                                    options=opts.with_(zero_lift_start_q_fraction=None)).nodes
+        except SolveError:
+            return first
+    n = nodes
     q = np.asarray(n["q_Pa"], dtype=float)
     high = q > f * q.max()
     a = np.abs(np.asarray(n["alpha_rad"], dtype=float))
